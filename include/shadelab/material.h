@@ -1,0 +1,32 @@
+// Surface reflectance: the lecture's material constants, per RGB channel.
+#pragma once
+#include <string>
+
+#include <glm/vec3.hpp>
+
+namespace shadelab {
+
+struct Material {
+  glm::vec3 ka{0.1f};       // k_a: fraction of the ambient light I_a reflected
+  glm::vec3 kd{0.7f};       // k_d: diffuse (Lambertian) reflectance
+  glm::vec3 ks{0.3f};       // k_s: specular reflectance
+  float shininess = 32.0f;  // m: specular exponent (large m = small, sharp highlight)
+  std::string name;         // from the MTL file, for messages
+};
+
+// Optional per-field overrides (from the CLI or a scene file) applied on top of
+// whatever the model's MTL says.
+struct MaterialOverride {
+  bool has_ka = false, has_kd = false, has_ks = false, has_shininess = false;
+  glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f};
+  float shininess = 0.0f;
+  void apply(Material& m) const {
+    if (has_ka) m.ka = ka;
+    if (has_kd) m.kd = kd;
+    if (has_ks) m.ks = ks;
+    if (has_shininess) m.shininess = shininess;
+  }
+  bool any() const { return has_ka || has_kd || has_ks || has_shininess; }
+};
+
+}  // namespace shadelab

@@ -1,0 +1,86 @@
+// The renderer: Scene + RenderSettings -> Frame.
+//
+// Pipeline (one file per stage under src/pipeline/):
+//   vertex_stage   transform every vertex (and light it, in Gouraud mode)
+//   clipper        clip triangles against the near/far planes and a guard band, in homogeneous space
+//   triangle_setup snap to 24.8 fixed point, edge functions, depth plane, bin into screen tiles
+//   rasterizer     per tile: top-left fill rule, z-buffer (LESS), keep the front-most triangle per pixel
+//   resolve        per tile: interpolate (perspective-correct) and shade each visible pixel once
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "shadelab/frame.h"
+#include "shadelab/scene.h"
+
+namespace shadelab {
+
+// Where the illumination model is evaluated.
+enum class Shading {
+  mask,     // no lighting: covered pixels white, background black (the lecture's first image)
+  flat,     // once per triangle, at its centroid, with the true face normal
+  gouraud,  // once per vertex, clamped, then colors interpolated (OpenGL 1.x fixed function)
+  phong,    // once per pixel, with the interpolated and renormalized normal
+};
+
+// Which terms of the equation are summed (the lecture's build-up figures).
+struct Terms {
+  bool ambient = true;   // k_a I_a
+  bool diffuse = true;   // sum_j I_j k_d max(n.l_j, 0)
+  bool specular = true;  // sum_j I_j k_s max(n.h_j, 0)^m
+};
+
+struct RenderSettings {
+  int width = 800;
+  int height = 600;
+  Shading shading = Shading::phong;
+  std::string lighting = "blinn-phong";  // an illumination model name, see illumination.h
+  Terms terms;
+  bool cull_back_faces = false;  // off by default, as in OpenGL
+  int threads = 0;               // 0 = all hardware threads
+  int tile_size = 64;            // pixels per tile side; changes speed, never the image
+
+  // Teaching switches: both default to the correct behaviour.
+  bool perspective_correct = true;  // false = affine (screen-space) interpolation
+  bool renormalize = true;          // false = Phong without renormalizing the interpolated normal
+};
+
+// Where the time of the last frame went, and how much work it did.
+struct RenderStats {
+  double ms_total = 0, ms_vertex = 0, ms_setup = 0, ms_raster = 0, ms_shade = 0;
+  std::uint64_t triangles_in = 0;      // triangles in the mesh
+  std::uint64_t triangles_setup = 0;   // after culling and clipping (clipped pieces counted)
+  std::uint64_t triangles_clipped = 0; // input triangles that needed the clipper
+  std::uint64_t fragments = 0;         // pixels that passed the depth test (overdraw included)
+  std::uint64_t pixels_shaded = 0;     // visible pixels resolved (each once)
+  int threads = 1;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(RenderSettings settings = {});
+  ~Renderer();
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+
+  // Renders into an internal frame that is reused by the next call, so
+  // repeated frames allocate nothing. Throws std::invalid_argument for bad
+  // settings (unknown lighting model, size out of range).
+  const Frame& render(const Scene& scene);
+  const RenderStats& stats() const;
+  const RenderSettings& settings() const;
+  void set_settings(const RenderSettings& settings);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-shot convenience.
+Frame render(const Scene& scene, const RenderSettings& settings);
+
+const char* shading_name(Shading s);
+bool parse_shading(const std::string& name, Shading& out);
+
+}  // namespace shadelab

@@ -1,0 +1,32 @@
+// Pieces every subcommand shares: exception -> exit code mapping, messages.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace shadelab::cli {
+
+// Runs a subcommand body and maps exceptions to the documented exit codes:
+// UsageError -> 2, InputError -> 3, OutputError -> 4, anything else -> 1.
+// Messages go to stderr prefixed with "shadelab: error: ".
+int guarded(const std::function<int()>& body);
+
+void warn(const std::string& message);  // "shadelab: warning: ..." on stderr
+
+// The closest of `candidates` to `word` (edit distance), or "" if none is close.
+std::string closest(const std::string& word, const std::vector<std::string>& candidates);
+
+// The text appended to every --help: exit codes.
+extern const char* const kExitCodesHelp;
+
+// Each subcommand registers itself on the app. The callback stores its exit
+// code in `exit_code`.
+void add_render_command(CLI::App& app, int& exit_code);
+void add_gen_command(CLI::App& app, int& exit_code);
+void add_diff_command(CLI::App& app, int& exit_code);
+
+}  // namespace shadelab::cli

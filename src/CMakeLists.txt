@@ -15,6 +15,7 @@ add_library(shadelab_core
   io/image_io.cpp
   io/scene_file.cpp
   gen/generators.cpp
+  compare/diff.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)
 set_target_properties(shadelab_core PROPERTIES OUTPUT_NAME shadelab EXPORT_NAME core)

@@ -1,6 +1,5 @@
 # shadelab::core — the library: geometry in, image out. No CLI in here.
 add_library(shadelab_core
-  core/camera.cpp
   core/mesh.cpp
   core/suggest.cpp
   illumination/lights.cpp
@@ -11,6 +10,7 @@ add_library(shadelab_core
   pipeline/rasterizer.cpp
   pipeline/resolve.cpp
   pipeline/renderer.cpp
+  core/camera.cpp
   io/obj_loader.cpp
   io/image_io.cpp
   io/scene_file.cpp

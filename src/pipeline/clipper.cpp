@@ -1,1 +1,82 @@
-// placeholder: being written
+#include "pipeline/clipper.h"
+
+#include <utility>
+
+namespace shadelab {
+namespace {
+
+// Signed distance-like value of clip-space point c to a plane: >= 0 inside.
+enum Plane { kPlaneNear, kPlaneFar, kPlaneLeft, kPlaneRight, kPlaneBottom, kPlaneTop };
+
+float plane_value(const glm::vec4& c, Plane plane, const Viewport& vp) {
+  switch (plane) {
+    case kPlaneNear: return c.z + c.w;             // z >= -w
+    case kPlaneFar: return c.w - c.z;              // z <= w
+    case kPlaneLeft: return c.x + vp.guard_x * c.w;   // x >= -g w
+    case kPlaneRight: return vp.guard_x * c.w - c.x;  // x <= g w
+    case kPlaneBottom: return c.y + vp.guard_y * c.w;
+    case kPlaneTop: return vp.guard_y * c.w - c.y;
+  }
+  return 0.0f;
+}
+
+void clip_against(const ClipPolygon& in, Plane plane, const Viewport& vp, ClipPolygon& out) {
+  out.count = 0;
+  if (in.count == 0) return;
+  for (int i = 0; i < in.count; ++i) {
+    const int j = (i + 1) % in.count;
+    const float di = plane_value(in.pos[i], plane, vp);
+    const float dj = plane_value(in.pos[j], plane, vp);
+    if (di >= 0.0f) {
+      out.pos[out.count] = in.pos[i];
+      out.bary[out.count] = in.bary[i];
+      ++out.count;
+    }
+    if ((di >= 0.0f) != (dj >= 0.0f)) {
+      // Always interpolate from the inside vertex toward the outside one, so
+      // the two triangles sharing this edge compute the bit-identical point
+      // (they walk the edge in opposite directions): watertight after clipping.
+      const bool i_inside = di >= 0.0f;
+      const glm::vec4& pa = i_inside ? in.pos[i] : in.pos[j];
+      const glm::vec4& pb = i_inside ? in.pos[j] : in.pos[i];
+      const glm::vec3& ba = i_inside ? in.bary[i] : in.bary[j];
+      const glm::vec3& bb = i_inside ? in.bary[j] : in.bary[i];
+      const float da = i_inside ? di : dj;
+      const float db = i_inside ? dj : di;
+      const float t = da / (da - db);
+      out.pos[out.count] = pa + t * (pb - pa);
+      out.bary[out.count] = ba + t * (bb - ba);
+      ++out.count;
+    }
+  }
+  if (out.count < 3) out.count = 0;
+}
+
+}  // namespace
+
+void clip_triangle(const glm::vec4 v[3], std::uint8_t planes, const Viewport& vp, ClipPolygon& out) {
+  ClipPolygon a, b;
+  a.count = 3;
+  for (int k = 0; k < 3; ++k) {
+    a.pos[k] = v[k];
+    a.bary[k] = glm::vec3(0.0f);
+    a.bary[k][k] = 1.0f;
+  }
+  ClipPolygon* cur = &a;
+  ClipPolygon* next = &b;
+  auto apply = [&](Plane p) {
+    clip_against(*cur, p, vp, *next);
+    std::swap(cur, next);
+  };
+  if (planes & kNear) apply(kPlaneNear);
+  if (planes & kFar) apply(kPlaneFar);
+  if (planes & kGuard) {
+    apply(kPlaneLeft);
+    apply(kPlaneRight);
+    apply(kPlaneBottom);
+    apply(kPlaneTop);
+  }
+  out = *cur;
+}
+
+}  // namespace shadelab

@@ -1,1 +1,191 @@
-// placeholder: being written
+// Orchestrates the stages and the threads. Parallelism: vertices in blocks,
+// triangles in fixed-size chunks, pixels in tiles; every tile walks the
+// chunks in input order, so the image is the same for any thread count and
+// tile size.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "illumination/registry.h"
+#include "pipeline/rasterizer.h"
+#include "pipeline/resolve.h"
+#include "pipeline/triangle_setup.h"
+#include "pipeline/vertex_stage.h"
+#include "shadelab/render.h"
+
+namespace shadelab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+constexpr std::uint32_t kChunkTriangles = 8192;
+
+ShadeMaterial fold_terms(const Material& m, const Terms& terms, glm::vec3 ambient) {
+  ShadeMaterial s;
+  s.ambient = terms.ambient ? m.ka * ambient : glm::vec3(0.0f);  // k_a I_a
+  s.kd = terms.diffuse ? m.kd : glm::vec3(0.0f);
+  s.ks = terms.specular ? m.ks : glm::vec3(0.0f);
+  s.m = m.shininess;
+  return s;
+}
+
+void validate(const RenderSettings& s, const Scene& scene) {
+  if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
+    throw std::invalid_argument("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                " out of range [1, " + std::to_string(kMaxImageSide) + "]");
+  if (s.tile_size < 4 || s.tile_size > 1024) throw std::invalid_argument("tile size must be in [4, 1024]");
+  if (!find_illumination(s.lighting)) throw std::invalid_argument("unknown illumination model '" + s.lighting + "'");
+  const Mesh& m = scene.mesh;
+  if (m.normals.size() != m.positions.size())
+    throw std::invalid_argument("mesh has " + std::to_string(m.normals.size()) + " normals for " +
+                                std::to_string(m.positions.size()) + " positions");
+  if (!m.vertex_material.empty() && m.vertex_material.size() != m.positions.size())
+    throw std::invalid_argument("mesh vertex_material size does not match its positions");
+  const Camera& c = scene.camera;
+  if (!(c.near > 0.0f) || !(c.far > c.near) || !(c.fov_y_deg > 0.0f && c.fov_y_deg < 180.0f))
+    throw std::invalid_argument("camera needs 0 < near < far and 0 < fov < 180");
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RenderSettings settings;
+  RenderStats stats;
+  Frame frame;
+  VertexBuffers vertices;
+  std::vector<SetupChunk> chunks;
+  std::vector<glm::vec3> flat_colors;
+  std::vector<TileBuffers> tiles;  // one per thread
+  ShadeEnv env;
+  std::vector<ShadeMaterial> materials;
+
+  const Frame& render(const Scene& scene);
+};
+
+const Frame& Renderer::Impl::render(const Scene& scene) {
+  const auto t_start = Clock::now();
+  validate(settings, scene);
+  const int threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
+  omp_set_num_threads(threads);
+  stats = RenderStats{};
+  stats.threads = threads;
+  const Mesh& mesh = scene.mesh;
+  const Viewport vp(settings.width, settings.height);
+  frame.resize(settings.width, settings.height);
+
+  // Lighting environment: world space, local viewer at the eye.
+  const IlluminationEntry* model = find_illumination(settings.lighting);
+  env.eye = scene.camera.eye;
+  prepare_lights(scene.lights, env.lights);
+  materials.clear();
+  for (const Material& m : mesh.materials) materials.push_back(fold_terms(m, settings.terms, scene.ambient));
+  if (materials.empty()) materials.push_back(fold_terms(Material{}, settings.terms, scene.ambient));
+
+  // 1. vertices
+  auto t0 = Clock::now();
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
+                       settings.shading, &env, &materials, model->shade};
+  run_vertex_stage(vin, vertices);
+  stats.ms_vertex = ms_since(t0);
+
+  // 2-3. clipping, setup and binning, in chunks of input triangles
+  t0 = Clock::now();
+  TileGrid grid;
+  grid.tile = settings.tile_size;
+  grid.tiles_x = (settings.width + grid.tile - 1) / grid.tile;
+  grid.tiles_y = (settings.height + grid.tile - 1) / grid.tile;
+  const std::uint32_t tri_count = static_cast<std::uint32_t>(mesh.triangles.size());
+  const std::uint32_t chunk_count = (tri_count + kChunkTriangles - 1) / kChunkTriangles;
+  if (chunk_count > 65535) throw std::invalid_argument("too many triangles");
+  if (chunks.size() < chunk_count) chunks.resize(chunk_count);
+  if (settings.shading == Shading::flat) flat_colors.resize(tri_count);
+  SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
+                 flat_colors.data(), &env, &materials, model->shade};
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
+    const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
+    setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), static_cast<std::uint16_t>(c),
+                chunks[static_cast<std::size_t>(c)]);
+  }
+  stats.ms_setup = ms_since(t0);
+
+  // 4-5. per tile: rasterize every binned piece in input order, then resolve
+  t0 = Clock::now();
+  if (tiles.size() < static_cast<std::size_t>(threads)) tiles.resize(static_cast<std::size_t>(threads));
+  ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
+                   settings.perspective_correct, settings.renormalize, &env, &materials, model->shade};
+  std::uint64_t fragments = 0, visible = 0;
+  double raster_ms = 0, shade_ms = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
+  for (int t = 0; t < grid.count(); ++t) {
+    TileBuffers& tile = tiles[static_cast<std::size_t>(omp_get_thread_num())];
+    const int tx = t % grid.tiles_x, ty = t / grid.tiles_x;
+    const int x0 = tx * grid.tile, y0 = ty * grid.tile;
+    const auto r0 = Clock::now();
+    tile.reset(x0, y0, std::min(grid.tile, settings.width - x0), std::min(grid.tile, settings.height - y0), grid.tile);
+    tile.fragments = 0;
+    for (std::uint32_t c = 0; c < chunk_count; ++c) {
+      const SetupChunk& ch = chunks[c];
+      for (std::uint32_t k = ch.offsets[t]; k < ch.offsets[t + 1]; ++k) rasterize(ch.tris[ch.items[k]], tile);
+    }
+    const auto r1 = Clock::now();
+    visible += resolve_tile(rin, tile, frame);
+    fragments += tile.fragments;
+    raster_ms += std::chrono::duration<double, std::milli>(r1 - r0).count();
+    shade_ms += ms_since(r1);
+  }
+  // Per-thread sums of tile time, scaled to wall time of the tile phase.
+  const double tile_wall = ms_since(t0);
+  const double busy = raster_ms + shade_ms;
+  stats.ms_raster = busy > 0 ? tile_wall * raster_ms / busy : 0;
+  stats.ms_shade = busy > 0 ? tile_wall * shade_ms / busy : 0;
+
+  stats.triangles_in = tri_count;
+  for (std::uint32_t c = 0; c < chunk_count; ++c) {
+    stats.triangles_setup += chunks[c].tris.size();
+    stats.triangles_clipped += chunks[c].clipped;
+  }
+  stats.fragments = fragments;
+  stats.pixels_shaded = visible;
+  stats.ms_total = ms_since(t_start);
+  return frame;
+}
+
+Renderer::Renderer(RenderSettings settings) : impl_(std::make_unique<Impl>()) { impl_->settings = std::move(settings); }
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+const Frame& Renderer::render(const Scene& scene) { return impl_->render(scene); }
+const RenderStats& Renderer::stats() const { return impl_->stats; }
+const RenderSettings& Renderer::settings() const { return impl_->settings; }
+void Renderer::set_settings(const RenderSettings& settings) { impl_->settings = settings; }
+
+Frame render(const Scene& scene, const RenderSettings& settings) {
+  Renderer r(settings);
+  return r.render(scene);
+}
+
+const char* shading_name(Shading s) {
+  switch (s) {
+    case Shading::mask: return "mask";
+    case Shading::flat: return "flat";
+    case Shading::gouraud: return "gouraud";
+    case Shading::phong: return "phong";
+  }
+  return "?";
+}
+
+bool parse_shading(const std::string& name, Shading& out) {
+  for (Shading s : {Shading::mask, Shading::flat, Shading::gouraud, Shading::phong})
+    if (name == shading_name(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace shadelab

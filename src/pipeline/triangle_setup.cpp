@@ -1,1 +1,225 @@
-// placeholder: being written
+#include "pipeline/triangle_setup.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <utility>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/clipper.h"
+
+namespace shadelab {
+namespace {
+
+std::int64_t area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+  // E_0 at v0: twice the signed area in (1/256 pixel)^2 units; y points down.
+  return static_cast<std::int64_t>(c.x - b.x) * (a.y - b.y) - static_cast<std::int64_t>(c.y - b.y) * (a.x - b.x);
+}
+
+// Edges that own the pixel centers lying exactly on them (the top-left rule,
+// as in Direct3D and OpenGL implementations): with the interior on the
+// positive side and y down, a left edge goes up (dy < 0), a top edge is
+// horizontal and goes right (dy == 0, dx > 0).
+bool is_top_left(std::int32_t dx, std::int32_t dy) { return dy < 0 || (dy == 0 && dx > 0); }
+
+int pixel_lo(std::int32_t v) { return (v - kHalfPixel + kSubpixel - 1) >> kSubpixelBits; }  // first center >= v
+int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }                  // last center <= v
+
+struct Emitter {
+  const SetupInput& in;
+  SetupChunk& out;
+  std::uint16_t chunk;
+
+  // Sets up one triangle (or clipped piece); returns false if it covers no
+  // pixel center or is culled.
+  bool emit(ScreenVertex s[3], std::uint32_t verts[3], std::uint32_t tri, const glm::vec3* remap_rows) {
+    std::int64_t area = area2(s[0], s[1], s[2]);
+    if (area == 0) return false;
+    // In window space (y down), a triangle that is counter-clockwise in NDC
+    // (OpenGL's default front face) has a negative area here.
+    if (in.cull_back_faces && area > 0) return false;
+    glm::vec3 rows[3];
+    if (remap_rows) std::copy(remap_rows, remap_rows + 3, rows);
+    if (area < 0) {  // reorder so that the interior is on the positive side of every edge
+      std::swap(s[1], s[2]);
+      if (!remap_rows) std::swap(verts[1], verts[2]);  // a clipped piece keeps the input's vertices; its rows move
+      std::swap(rows[1], rows[2]);
+      area = -area;
+    }
+    const std::int32_t xmin = std::min({s[0].x, s[1].x, s[2].x}), xmax = std::max({s[0].x, s[1].x, s[2].x});
+    const std::int32_t ymin = std::min({s[0].y, s[1].y, s[2].y}), ymax = std::max({s[0].y, s[1].y, s[2].y});
+    const int x0 = std::max(pixel_lo(xmin), 0), x1 = std::min(pixel_hi(xmax), in.viewport.width - 1);
+    const int y0 = std::max(pixel_lo(ymin), 0), y1 = std::min(pixel_hi(ymax), in.viewport.height - 1);
+    if (x0 > x1 || y0 > y1) return false;  // between pixel centers, or off screen
+
+    TriSetup t;
+    for (int k = 0; k < 3; ++k) {
+      t.X[k] = s[k].x;
+      t.Y[k] = s[k].y;
+      t.q[k] = s[k].q;
+      t.v[k] = verts[k];
+    }
+    t.x0 = static_cast<std::uint16_t>(x0), t.x1 = static_cast<std::uint16_t>(x1);
+    t.y0 = static_cast<std::uint16_t>(y0), t.y1 = static_cast<std::uint16_t>(y1);
+    t.top_left = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      if (is_top_left(t.X[k2] - t.X[k1], t.Y[k2] - t.Y[k1])) t.top_left |= static_cast<std::uint8_t>(1u << k);
+    }
+    // Window depth is affine in screen space: z = z0 + (E_1 (z1-z0) + E_2 (z2-z0)) / area.
+    const double inv_area = 1.0 / static_cast<double>(area);
+    t.z0 = s[0].z;
+    t.dz1 = static_cast<float>((static_cast<double>(s[1].z) - s[0].z) * inv_area);
+    t.dz2 = static_cast<float>((static_cast<double>(s[2].z) - s[0].z) * inv_area);
+    // 32-bit rasterization is exact when every edge value met while stepping
+    // over the box (one step past its end included) fits; E is linear, so
+    // checking the corners suffices.
+    t.wide = 0;
+    const std::int64_t cx[2] = {std::int64_t{x0} * kSubpixel + kHalfPixel, std::int64_t{x1 + 1} * kSubpixel + kHalfPixel};
+    const std::int64_t cy[2] = {std::int64_t{y0} * kSubpixel + kHalfPixel, std::int64_t{y1 + 1} * kSubpixel + kHalfPixel};
+    for (int k = 0; k < 3 && !t.wide; ++k)
+      for (int i = 0; i < 4; ++i) {
+        const std::int64_t e = edge_value(t, k, cx[i & 1], cy[i >> 1]);
+        if (e > INT32_MAX - 2 || e < INT32_MIN + 2) t.wide = 1;
+      }
+    t.tri = tri;
+    t.chunk = chunk;
+    if (remap_rows) {
+      t.remap = static_cast<std::uint32_t>(out.remaps.size());
+      out.remaps.push_back({{rows[0], rows[1], rows[2]}});
+    } else {
+      t.remap = kNoRemap;
+    }
+    out.tris.push_back(t);
+    return true;
+  }
+};
+
+// Flat mode: the model evaluated once per triangle at its centroid with the
+// true (geometric) face normal, batched by material.
+struct FlatShader {
+  const SetupInput& in;
+  ShadeBatch batch;
+  std::uint32_t tris[kShadeBatch];
+  std::uint32_t material = 0;
+  int n = 0;
+
+  void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat) {
+    if (n == kShadeBatch || (n > 0 && mat != material)) flush();
+    material = mat;
+    const float* va = &in.vb->varyings[static_cast<std::size_t>(idx.x) * 3];
+    const float* vb = &in.vb->varyings[static_cast<std::size_t>(idx.y) * 3];
+    const float* vc = &in.vb->varyings[static_cast<std::size_t>(idx.z) * 3];
+    const glm::vec3 a(va[0], va[1], va[2]), b(vb[0], vb[1], vb[2]), c(vc[0], vc[1], vc[2]);
+    const glm::vec3 centroid = (a + b + c) / 3.0f;
+    const glm::vec3 normal = safe_normalize(glm::cross(b - a, c - a));  // CCW winding faces outward
+    batch.px[n] = centroid.x, batch.py[n] = centroid.y, batch.pz[n] = centroid.z;
+    batch.nx[n] = normal.x, batch.ny[n] = normal.y, batch.nz[n] = normal.z;
+    tris[n++] = tri;
+  }
+  void flush() {
+    if (n == 0) return;
+    const std::size_t mi = material < in.materials->size() ? material : 0;
+    in.shade(*in.env, (*in.materials)[mi], batch, n);
+    for (int k = 0; k < n; ++k) in.flat_colors[tris[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
+    n = 0;
+  }
+};
+
+// Does triangle t miss every pixel center of the tile rectangle? Used only
+// for triangles spanning several tiles, so big triangles are not binned into
+// tiles their bounding box overlaps but they do not.
+bool misses_rect(const TriSetup& t, int px0, int py0, int px1, int py1) {
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    const std::int64_t dx = t.X[k2] - t.X[k1], dy = t.Y[k2] - t.Y[k1];
+    // E_k increases with y when dx > 0 and with x when dy < 0: test the corner maximizing it.
+    const std::int64_t x = (dy < 0 ? px1 : px0) * std::int64_t{kSubpixel} + kHalfPixel;
+    const std::int64_t y = (dx > 0 ? py1 : py0) * std::int64_t{kSubpixel} + kHalfPixel;
+    const std::int64_t e = edge_value(t, k, x, y);
+    if (e < 0 || (e == 0 && !((t.top_left >> k) & 1u))) return true;
+  }
+  return false;
+}
+
+void bin(const SetupInput& in, SetupChunk& out) {
+  const TileGrid& g = in.grid;
+  out.offsets.assign(static_cast<std::size_t>(g.count()) + 1, 0);
+  out.tile_of_item.clear();
+  std::vector<std::uint32_t>& scratch = out.items;  // reused: (tile, piece) pairs first, then the rows
+  scratch.clear();
+  for (std::uint32_t i = 0; i < out.tris.size(); ++i) {
+    const TriSetup& t = out.tris[i];
+    const int tx0 = t.x0 / g.tile, tx1 = t.x1 / g.tile, ty0 = t.y0 / g.tile, ty1 = t.y1 / g.tile;
+    const bool single = tx0 == tx1 && ty0 == ty1;
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        if (!single) {
+          const int px0 = std::max<int>(tx * g.tile, t.x0), px1 = std::min<int>(tx * g.tile + g.tile - 1, t.x1);
+          const int py0 = std::max<int>(ty * g.tile, t.y0), py1 = std::min<int>(ty * g.tile + g.tile - 1, t.y1);
+          if (misses_rect(t, px0, py0, px1, py1)) continue;
+        }
+        const std::uint32_t tile = static_cast<std::uint32_t>(ty * g.tiles_x + tx);
+        out.tile_of_item.push_back(tile);
+        scratch.push_back(i);
+        ++out.offsets[tile + 1];
+      }
+  }
+  for (std::size_t k = 1; k < out.offsets.size(); ++k) out.offsets[k] += out.offsets[k - 1];
+  // Counting sort by tile; stable, so each tile keeps the input order (the
+  // order the depth test needs for equal depths).
+  static thread_local std::vector<std::uint32_t> sorted, cursor;
+  sorted.resize(scratch.size());
+  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
+  for (std::size_t k = 0; k < scratch.size(); ++k) sorted[cursor[out.tile_of_item[k]]++] = scratch[k];
+  out.items.swap(sorted);
+}
+
+}  // namespace
+
+void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
+                 SetupChunk& out) {
+  out.tris.clear();
+  out.remaps.clear();
+  out.clipped = 0;
+  const Mesh& mesh = *in.mesh;
+  const VertexBuffers& vb = *in.vb;
+  const std::size_t nverts = mesh.positions.size();
+  Emitter emitter{in, out, chunk_index};
+  FlatShader flat{in, {}, {}, 0, 0};
+  const bool is_flat = in.shading == Shading::flat;
+
+  for (std::uint32_t t = tri_begin; t < tri_end; ++t) {
+    const glm::uvec3 idx = mesh.triangles[t];
+    if (idx.x >= nverts || idx.y >= nverts || idx.z >= nverts) continue;
+    const std::uint8_t oc0 = vb.outcode[idx.x], oc1 = vb.outcode[idx.y], oc2 = vb.outcode[idx.z];
+    if ((oc0 | oc1 | oc2) & kInvalid) continue;
+    if (oc0 & oc1 & oc2 & kFrustumBits) continue;  // all three outside the same frustum plane
+    bool emitted = false;
+    std::uint32_t verts[3] = {idx.x, idx.y, idx.z};
+    if (((oc0 | oc1 | oc2) & kClipBits) == 0) {
+      ScreenVertex s[3] = {vb.screen[idx.x], vb.screen[idx.y], vb.screen[idx.z]};
+      emitted = emitter.emit(s, verts, t, nullptr);
+    } else {
+      ++out.clipped;
+      const glm::vec4 v[3] = {vb.clip[idx.x], vb.clip[idx.y], vb.clip[idx.z]};
+      ClipPolygon poly;
+      clip_triangle(v, static_cast<std::uint8_t>((oc0 | oc1 | oc2) & kClipBits), in.viewport, poly);
+      ScreenVertex sp[kMaxClipVertices];
+      for (int k = 0; k < poly.count; ++k) sp[k] = to_screen(poly.pos[k], in.viewport);
+      for (int k = 1; k + 1 < poly.count; ++k) {  // the clipped polygon is convex: fan from vertex 0
+        ScreenVertex s[3] = {sp[0], sp[k], sp[k + 1]};
+        const glm::vec3 rows[3] = {poly.bary[0], poly.bary[k], poly.bary[k + 1]};
+        std::uint32_t original[3] = {idx.x, idx.y, idx.z};
+        emitted |= emitter.emit(s, original, t, rows);
+      }
+    }
+    if (emitted && is_flat)
+      flat.add(t, idx, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[idx.x]);
+  }
+  flat.flush();
+  bin(in, out);
+}
+
+}  // namespace shadelab

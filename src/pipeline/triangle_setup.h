@@ -1,0 +1,85 @@
+// Stage 3: per triangle, everything the rasterizer and the resolve stage
+// need, computed once: snapped vertices, bounding box, depth plane,
+// perspective weights; then binning into screen tiles.
+//
+// Edge functions (Pineda, "A parallel algorithm for polygon rasterization",
+// SIGGRAPH 1988), in 24.8 fixed point so that every test is exact:
+//   E_k(P) = (X[k2]-X[k1]) (P.y - Y[k1]) - (Y[k2]-Y[k1]) (P.x - X[k1]),
+// k1 = k+1, k2 = k+2 (mod 3). E_k is the edge opposite vertex k, positive
+// inside, and E_k / (E_0 + E_1 + E_2) is vertex k's screen-space barycentric.
+// Vertices are reordered so that the area E_0(v0) is positive.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "pipeline/vertex_stage.h"
+
+namespace shadelab {
+
+struct TriSetup {
+  std::int32_t X[3], Y[3];      // snapped window positions, 24.8 fixed point
+  std::uint16_t x0, y0, x1, y1; // pixels whose centers may be covered, clamped to the image (inclusive)
+  float z0, dz1, dz2;           // window depth at P = z0 + E_1(P) dz1 + E_2(P) dz2
+  float q[3];                   // 1/w at each vertex
+  std::uint32_t v[3];           // mesh vertices whose varyings are interpolated
+  std::uint32_t tri;            // the input triangle this came from
+  std::uint32_t remap;          // kNoRemap, or index of this piece's ClipRemap in its chunk
+  std::uint16_t chunk;          // chunk holding the remap
+  std::uint8_t top_left;        // bit k set: edge k is a top or left edge (owns pixels exactly on it)
+  std::uint8_t wide;            // 1: edge values may exceed 32 bits, rasterize with 64-bit integers
+};
+
+inline constexpr std::uint32_t kNoRemap = 0xffffffffu;
+
+// For a clipped piece: row k = barycentrics of piece vertex k with respect to
+// the input triangle's vertices v[0..2].
+struct ClipRemap {
+  glm::vec3 bary[3];
+};
+
+struct TileGrid {
+  int tile = 64;
+  int tiles_x = 0, tiles_y = 0;
+  int count() const { return tiles_x * tiles_y; }
+};
+
+// The output of setting up one contiguous range of input triangles. Bins are
+// stored as compressed rows: tile t's pieces are items[offsets[t] .. offsets[t+1]).
+struct SetupChunk {
+  std::vector<TriSetup> tris;
+  std::vector<ClipRemap> remaps;
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> items;
+  std::vector<std::uint32_t> tile_of_item;  // scratch for binning
+  std::uint64_t clipped = 0;
+};
+
+struct SetupInput {
+  const Mesh* mesh;
+  const VertexBuffers* vb;
+  Viewport viewport;
+  TileGrid grid;
+  bool cull_back_faces;
+  // flat mode: one color per input triangle, written here
+  Shading shading;
+  glm::vec3* flat_colors;
+  const ShadeEnv* env;
+  const std::vector<ShadeMaterial>* materials;
+  ShadeFn shade;
+};
+
+void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
+                 SetupChunk& out);
+
+// The exact edge function at a fixed-point point (64-bit, never overflows
+// for coordinates within the guard band).
+inline std::int64_t edge_value(const TriSetup& s, int k, std::int64_t px, std::int64_t py) {
+  const int k1 = k == 2 ? 0 : k + 1;
+  const int k2 = k == 0 ? 2 : k - 1;
+  return static_cast<std::int64_t>(s.X[k2] - s.X[k1]) * (py - s.Y[k1]) -
+         static_cast<std::int64_t>(s.Y[k2] - s.Y[k1]) * (px - s.X[k1]);
+}
+
+}  // namespace shadelab

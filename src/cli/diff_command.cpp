@@ -1,6 +1,181 @@
-// placeholder: being written
+// `shadelab diff A B`: compare two images, print metrics, gate on them.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
 #include "cli/cli_common.h"
+#include "shadelab/diff.h"
+#include "shadelab/error.h"
+#include "shadelab/image_io.h"
+
 namespace shadelab::cli {
-void add_diff_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+// This command's own exit codes: a scripted comparison only needs to tell
+// "differs" from "could not compare", so every error is 2.
+constexpr const char* kDiffExitCodes =
+    "Exit codes: 0 pass, 1 fail (a --fail, --fail-percent or --max-mismatch gate was exceeded), "
+    "2 usage, input or output error (missing or unreadable file, size mismatch).\n"
+    "Infinite values (psnr_db of identical images, max_abs with NaN/Inf samples) print as inf; "
+    "in --json they are the string \"inf\".";
+
+struct DiffArgs {
+  std::string a_path, b_path;
+  std::string mask_a, mask_b;
+  double threshold = kDefaultDiffThreshold;
+  std::optional<double> fail_above;
+  std::optional<double> fail_percent;
+  std::optional<std::uint64_t> max_mismatch;
+  bool json = false;
+  std::string heatmap_path, side_by_side_path;
+  std::optional<double> scale;
+};
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw UsageError(message);
+}
+
+void validate(const DiffArgs& args) {
+  require(std::isfinite(args.threshold) && args.threshold >= 0.0, "--threshold must be a finite number >= 0");
+  if (args.fail_above) require(std::isfinite(*args.fail_above) && *args.fail_above >= 0.0, "--fail must be >= 0");
+  if (args.fail_percent)
+    require(*args.fail_percent >= 0.0 && *args.fail_percent <= 100.0, "--fail-percent must be in [0, 100]");
+  if (args.scale) require(std::isfinite(*args.scale) && *args.scale > 0.0, "--scale must be a finite number > 0");
+}
+
+Coverage load_coverage(const Image& image, const std::string& mask_path, const char* which) {
+  if (mask_path.empty()) return coverage_of(image);
+  const Image mask = read_image(mask_path);
+  if (mask.width != image.width || mask.height != image.height)
+    throw UsageError(std::string("--mask-") + which + " " + mask_path + " is " + std::to_string(mask.width) + "x" +
+                     std::to_string(mask.height) + " but the image is " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height));
+  return coverage_from_mask(mask);
+}
+
+bool passes(const DiffResult& d, const DiffArgs& args) {
+  if (args.fail_above && d.max_abs > *args.fail_above) return false;  // max_abs is +inf for NaN/Inf
+  if (args.fail_percent && d.over_threshold_fraction * 100.0 > *args.fail_percent) return false;
+  if (args.max_mismatch && d.coverage_mismatch > *args.max_mismatch) return false;
+  return true;
+}
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// JSON has no infinity: write it as the string "inf" (float("inf") parses it).
+nlohmann::json number_json(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return nullptr;
+  return v;
+}
+
+void print_report(const DiffResult& d, bool pass, bool json) {
+  if (json) {
+    nlohmann::json j = {
+        {"width", d.width},
+        {"height", d.height},
+        {"compared_pixels", d.compared_pixels},
+        {"coverage_mismatch", d.coverage_mismatch},
+        {"rmse", number_json(d.rmse)},
+        {"mae", number_json(d.mae)},
+        {"max_abs", number_json(d.max_abs)},
+        {"max_abs_x", d.max_abs_x},
+        {"max_abs_y", d.max_abs_y},
+        {"psnr_db", number_json(d.psnr_db)},
+        {"threshold", d.threshold},
+        {"over_threshold", d.over_threshold},
+        {"over_threshold_fraction", d.over_threshold_fraction},
+        {"nonfinite_pixels", d.nonfinite_pixels},
+        {"pass", pass},
+    };
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << "width: " << d.width << "\n"
+            << "height: " << d.height << "\n"
+            << "compared_pixels: " << d.compared_pixels << "\n"
+            << "coverage_mismatch: " << d.coverage_mismatch << "\n"
+            << "rmse: " << number_text(d.rmse) << "\n"
+            << "mae: " << number_text(d.mae) << "\n"
+            << "max_abs: " << number_text(d.max_abs) << "\n"
+            << "max_abs_x: " << d.max_abs_x << "\n"
+            << "max_abs_y: " << d.max_abs_y << "\n"
+            << "psnr_db: " << number_text(d.psnr_db) << "\n"
+            << "threshold: " << number_text(d.threshold) << "\n"
+            << "over_threshold: " << d.over_threshold << "\n"
+            << "over_threshold_fraction: " << number_text(d.over_threshold_fraction) << "\n"
+            << "nonfinite_pixels: " << d.nonfinite_pixels << "\n"
+            << "pass: " << (pass ? "true" : "false") << "\n";
+}
+
+void write_image(const std::string& path, const Image& img) { write_color(path, img.width, img.height, img.rgb); }
+
+int run_diff(const DiffArgs& args) {
+  validate(args);
+  const Image a = read_image(args.a_path);
+  const Image b = read_image(args.b_path);
+  if (a.width != b.width || a.height != b.height)
+    throw UsageError("images differ in size: " + args.a_path + " is " + std::to_string(a.width) + "x" +
+                     std::to_string(a.height) + ", " + args.b_path + " is " + std::to_string(b.width) + "x" +
+                     std::to_string(b.height));
+  const Coverage cover_a = load_coverage(a, args.mask_a, "a");
+  const Coverage cover_b = load_coverage(b, args.mask_b, "b");
+  const DiffResult d = diff_images(a, b, cover_a, cover_b, args.threshold);
+
+  if (!args.heatmap_path.empty() || !args.side_by_side_path.empty()) {
+    const Image heat = render_heatmap(d, args.scale ? *args.scale : default_heatmap_scale(d));
+    if (!args.heatmap_path.empty()) write_image(args.heatmap_path, heat);
+    if (!args.side_by_side_path.empty()) write_image(args.side_by_side_path, side_by_side(a, b, heat));
+  }
+  const bool pass = passes(d, args);
+  print_report(d, pass, args.json);
+  return pass ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void add_diff_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<DiffArgs>();
+  CLI::App* cmd = app.add_subcommand("diff", "Compare two images (PNG or PFM): error metrics, heatmap, pass/fail gates");
+  cmd->footer(kDiffExitCodes);
+  cmd->add_option("A", args->a_path, "First image (.png or .pfm)")->required();
+  cmd->add_option("B", args->b_path, "Second image, same size")->required();
+  cmd->add_option("--mask-a", args->mask_a, "Coverage mask PNG for A (covered where > 0.5); default: A's alpha, or all");
+  cmd->add_option("--mask-b", args->mask_b, "Coverage mask PNG for B (covered where > 0.5); default: B's alpha, or all");
+  cmd->add_option("--threshold", args->threshold,
+                  "A pixel is over the threshold if its largest channel error exceeds T (default 1/255 + 1e-6)");
+  cmd->add_option("--fail", args->fail_above, "Fail if any compared pixel has a channel error > T");
+  cmd->add_option("--fail-percent", args->fail_percent,
+                  "Fail if more than P percent of compared pixels are over --threshold");
+  cmd->add_option("--max-mismatch", args->max_mismatch, "Fail if more than N pixels are covered in only one image");
+  cmd->add_flag("--json", args->json, "Print one JSON object instead of text lines");
+  cmd->add_option("--heatmap", args->heatmap_path, "Write a false-colour error map with a colour bar (.png/.pfm/.hdr)");
+  cmd->add_option("--side-by-side", args->side_by_side_path, "Write A | B | heatmap as one image");
+  cmd->add_option("--scale", args->scale, "Error shown as white in the heatmap (default: the largest finite error)");
+
+  cmd->callback([args, &exit_code]() {
+    // Any error is 2 for this command (guarded maps input/output errors to 3/4
+    // and other exceptions to 1, which would read as "images differ").
+    bool finished = false;
+    const int rc = guarded([&]() {
+      const int result = run_diff(*args);
+      finished = true;
+      return result;
+    });
+    exit_code = finished ? rc : kExitUsage;
+  });
+}
+
 }  // namespace shadelab::cli

@@ -1,1 +1,422 @@
-// placeholder: being written
+// Image files: PNG / PFM / Radiance HDR writers, PNG / PFM readers, and the
+// atomic file write every output goes through.
+#include "shadelab/image_io.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string_view>
+
+#include "shadelab/error.h"
+
+// stb is compiled into this file with internal linkage (the *_STATIC macros):
+// Debian's libstb.so exports the same names, and a private copy keeps the
+// decoder version and its settings (PNG only, no stdio, our size cap) ours.
+#define STBI_ONLY_PNG
+#define STBI_NO_STDIO
+#define STBI_MAX_DIMENSIONS (1 << 16)
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+
+// (No STBI_WRITE_NO_STDIO: this stb version compiles the HDR writer only
+// with stdio enabled.)
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
+namespace shadelab {
+namespace {
+
+constexpr std::uint64_t kMaxReadBytes = 1ull << 30;  // 1 GiB, as Limits::max_file_bytes
+constexpr std::uint64_t kMaxPixels = 1ull << 28;     // 16384 x 16384, as Limits::max_image_side
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+// Lower-case extension including the dot ("" if none), of the file name only.
+std::string extension_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void check_buffer(const std::string& path, int width, int height, std::size_t size) {
+  if (width <= 0 || height <= 0 ||
+      static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) > kMaxPixels)
+    throw OutputError(path + ": cannot write a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+  if (size != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw OutputError(path + ": image buffer has " + std::to_string(size) + " pixels, expected " +
+                      std::to_string(width) + "x" + std::to_string(height));
+}
+
+// stb writers hand us the encoded file in pieces; collect them in memory so the
+// file itself is written once, atomically.
+void append_to_vector(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(context);
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+
+void write_png(const std::string& path, int width, int height, int channels, const std::vector<unsigned char>& pixels) {
+  std::vector<unsigned char> encoded;
+  if (!stbi_write_png_to_func(append_to_vector, &encoded, width, height, channels, pixels.data(), width * channels))
+    throw OutputError(path + ": PNG encoding failed");
+  write_file_atomic(path, encoded.data(), encoded.size());
+}
+
+// PFM is little-endian here (scale -1.0) on every host: bytes are assembled
+// explicitly instead of dumping host floats.
+void put_f32_le(std::string& out, float v) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xFFu));
+}
+
+// PFM rows go bottom-to-top: the first stored row is the bottom image row.
+template <typename PutPixel>
+void write_pfm(const std::string& path, const char* magic, int width, int height, int channels, PutPixel put_pixel) {
+  std::string out = std::string(magic) + "\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1.0\n";
+  const std::size_t header = out.size();
+  out.reserve(header + static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * channels * 4);
+  for (int y = height - 1; y >= 0; --y)
+    for (int x = 0; x < width; ++x) put_pixel(out, static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x);
+  write_file_atomic(path, out.data(), out.size());
+}
+
+void write_hdr(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb) {
+  // RGBE cannot hold negatives or NaN; stb would encode garbage for them.
+  std::vector<float> flat(rgb.size() * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float v = rgb[i][c];
+      flat[i * 3 + c] = v > 0.0f ? std::min(v, std::numeric_limits<float>::max()) : 0.0f;
+    }
+  std::vector<unsigned char> encoded;
+  if (!stbi_write_hdr_to_func(append_to_vector, &encoded, width, height, 3, flat.data()))
+    throw OutputError(path + ": HDR encoding failed");
+  write_file_atomic(path, encoded.data(), encoded.size());
+}
+
+// ---- reading ---------------------------------------------------------------
+
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const { return fd_; }
+  int release() {
+    const int fd = fd_;
+    fd_ = -1;
+    return fd;
+  }
+
+ private:
+  int fd_;
+};
+
+std::vector<unsigned char> read_whole_file(const std::string& path) {
+  // O_NONBLOCK so that opening a FIFO cannot hang before fstat rejects it.
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
+  if (fd.get() < 0) throw InputError(path, 0, errno_text(errno));
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0) throw InputError(path, 0, errno_text(errno));
+  if (!S_ISREG(st.st_mode)) throw InputError(path, 0, "not a regular file");
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxReadBytes)
+    throw InputError(path, 0, "file is " + std::to_string(st.st_size) + " bytes, over the 1 GiB limit");
+
+  std::vector<unsigned char> data(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  for (;;) {
+    if (got == data.size()) {
+      // The file may have grown since fstat; keep reading, up to the cap.
+      if (data.size() > kMaxReadBytes) throw InputError(path, 0, "file is over the 1 GiB limit");
+      data.resize(data.size() + 65536);
+    }
+    const ssize_t n = ::read(fd.get(), data.data() + got, data.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, 0, errno_text(errno));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  data.resize(got);
+  return data;
+}
+
+Image read_png(const std::string& path, const std::vector<unsigned char>& file) {
+  if (file.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError(path, 0, "file too large for the PNG decoder");
+  const auto* bytes = file.data();
+  const int len = static_cast<int>(file.size());
+  int w = 0, h = 0, comp = 0;
+  // Check the declared size before decoding, so a tiny file cannot ask for a
+  // huge allocation.
+  if (!stbi_info_from_memory(bytes, len, &w, &h, &comp))
+    throw InputError(path, 0, std::string("not a readable PNG (") + stbi_failure_reason() + ")");
+  if (w <= 0 || h <= 0 || static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > kMaxPixels)
+    throw InputError(path, 0, "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " +
+                                  std::to_string(kMaxPixels) + " pixel limit");
+
+  Image img;
+  img.width = w;
+  img.height = h;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  img.rgb.resize(n);
+  img.has_alpha = comp == 2 || comp == 4;
+  if (img.has_alpha) img.alpha_mask.resize(n);
+
+  // 16-bit PNGs keep their precision; everything else is 8-bit.
+  const bool wide = stbi_is_16_bit_from_memory(bytes, len) != 0;
+  void* raw = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, len, &w, &h, &comp, 0))
+                   : static_cast<void*>(stbi_load_from_memory(bytes, len, &w, &h, &comp, 0));
+  if (!raw) throw InputError(path, 0, std::string("PNG decoding failed (") + stbi_failure_reason() + ")");
+  const float inv = wide ? 1.0f / 65535.0f : 1.0f / 255.0f;
+  const auto sample = [&](std::size_t k) -> float {
+    return wide ? static_cast<const stbi_us*>(raw)[k] * inv : static_cast<const stbi_uc*>(raw)[k] * inv;
+  };
+  const int colors = img.has_alpha ? comp - 1 : comp;  // 1 (grey) or 3 (RGB)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t base = i * static_cast<std::size_t>(comp);
+    if (colors == 1) {
+      const float g = sample(base);
+      img.rgb[i] = glm::vec3(g);
+    } else {
+      img.rgb[i] = glm::vec3(sample(base), sample(base + 1), sample(base + 2));
+    }
+    if (img.has_alpha) img.alpha_mask[i] = sample(base + static_cast<std::size_t>(colors)) > 0.0f ? 1 : 0;
+  }
+  stbi_image_free(raw);
+  return img;
+}
+
+// Strict PFM header tokenizer: tokens separated by whitespace, each short.
+class PfmHeader {
+ public:
+  PfmHeader(const std::string& path, const std::vector<unsigned char>& file) : path_(path), file_(file) {}
+
+  std::string token(const char* what) {
+    while (pos_ < file_.size() && is_space(file_[pos_])) ++pos_;
+    std::string t;
+    while (pos_ < file_.size() && !is_space(file_[pos_])) {
+      if (t.size() >= 32) fail(std::string("PFM header: ") + what + " is too long");
+      t.push_back(static_cast<char>(file_[pos_++]));
+    }
+    if (t.empty()) fail(std::string("PFM header: missing ") + what);
+    return t;
+  }
+
+  std::uint64_t size_value(const char* what) {
+    const std::string t = token(what);
+    std::uint64_t v = 0;
+    for (char c : t) {
+      if (c < '0' || c > '9') fail(std::string("PFM header: ") + what + " '" + t + "' is not a positive integer");
+      v = v * 10 + static_cast<std::uint64_t>(c - '0');
+      if (v > (1ull << 40)) fail(std::string("PFM header: ") + what + " " + t + " is too large");
+    }
+    if (v == 0) fail(std::string("PFM header: ") + what + " is 0");
+    return v;
+  }
+
+  double scale_value() {
+    const std::string t = token("scale");
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v))
+      fail("PFM header: scale '" + t + "' is not a number");
+    if (v == 0.0) fail("PFM header: scale is 0");
+    return v;
+  }
+
+  // Exactly one whitespace byte separates the header from the samples.
+  std::size_t payload_offset() {
+    if (pos_ >= file_.size() || !is_space(file_[pos_])) fail("PFM header: no whitespace after the scale");
+    return pos_ + 1;
+  }
+
+  [[noreturn]] void fail(const std::string& why) const { throw InputError(path_, 0, why); }
+
+ private:
+  static bool is_space(unsigned char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
+  const std::string& path_;
+  const std::vector<unsigned char>& file_;
+  std::size_t pos_ = 0;
+};
+
+Image read_pfm(const std::string& path, const std::vector<unsigned char>& file) {
+  PfmHeader header(path, file);
+  const std::string magic = header.token("magic");
+  if (magic != "PF" && magic != "Pf") header.fail("not a PFM file (expected 'PF' or 'Pf')");
+  const int channels = magic == "PF" ? 3 : 1;
+  const std::uint64_t w = header.size_value("width");
+  const std::uint64_t h = header.size_value("height");
+  if (w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)  // each <= 2^40 from the parser: no overflow
+    header.fail("PFM is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " + std::to_string(kMaxPixels) +
+                " pixel limit");
+  const bool little = header.scale_value() < 0.0;  // the sign of the scale is the byte order
+  const std::size_t offset = header.payload_offset();
+  const std::uint64_t expected = w * h * static_cast<std::uint64_t>(channels) * 4;
+  const std::uint64_t actual = file.size() - offset;
+  if (actual != expected)
+    header.fail("PFM payload is " + std::to_string(actual) + " bytes, expected " + std::to_string(expected));
+
+  Image img;
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  img.rgb.resize(static_cast<std::size_t>(w * h));
+  const unsigned char* p = file.data() + offset;
+  const auto next = [&]() {
+    std::uint32_t bits = 0;
+    for (int i = 0; i < 4; ++i) bits |= static_cast<std::uint32_t>(p[little ? i : 3 - i]) << (8 * i);
+    p += 4;
+    float v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;  // NaN / Inf are kept: the diff scores them as maximal error
+  };
+  for (std::size_t y = h; y-- > 0;)  // stored bottom row first
+    for (std::size_t x = 0; x < w; ++x) {
+      glm::vec3& px = img.rgb[y * w + x];
+      if (channels == 3) {
+        px.r = next();
+        px.g = next();
+        px.b = next();
+      } else {
+        px = glm::vec3(next());
+      }
+    }
+  return img;
+}
+
+// ---- atomic write ------------------------------------------------------------
+
+[[noreturn]] void fail_write(const std::string& path, const std::string& what, int err) {
+  throw OutputError(path + ": " + what + " (" + errno_text(err) + ")");
+}
+
+// Creates ".name.XXXXXX" next to the target. Not mkstemp: that creates the
+// file 0600, and restoring the usual 0666 & ~umask would need umask(), which
+// is process-wide and racy. open(O_EXCL, 0666) lets the kernel apply it.
+int create_temp(const std::string& path, const std::string& dir, const std::string& base, std::string& temp) {
+  static thread_local std::mt19937_64 rng{std::random_device{}() ^ static_cast<std::uint64_t>(::getpid())};
+  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string suffix(6, 'x');
+    for (char& c : suffix) c = kAlphabet[rng() % (sizeof kAlphabet - 1)];
+    temp = dir + "/." + base + "." + suffix;
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
+    if (errno != EEXIST) fail_write(path, "cannot create a temporary file in '" + dir + "'", errno);
+  }
+  fail_write(path, "cannot create a temporary file in '" + dir + "'", EEXIST);
+}
+
+}  // namespace
+
+std::uint8_t to_byte(float v) {
+  // Written so that NaN fails the first test and maps to 0.
+  if (!(v > 0.0f)) return 0;
+  if (v >= 1.0f) return 255;
+  return static_cast<std::uint8_t>(std::lround(v * 255.0f));
+}
+
+void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb) {
+  const std::string ext = extension_of(path);
+  if (ext != ".png" && ext != ".pfm" && ext != ".hdr")
+    throw OutputError(path + ": unsupported image type '" + ext + "' (supported: .png, .pfm, .hdr)");
+  check_buffer(path, width, height, rgb.size());
+  if (ext == ".png") {
+    std::vector<unsigned char> bytes(rgb.size() * 3);
+    for (std::size_t i = 0; i < rgb.size(); ++i)
+      for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = to_byte(rgb[i][c]);
+    write_png(path, width, height, 3, bytes);
+  } else if (ext == ".pfm") {
+    write_pfm(path, "PF", width, height, 3, [&](std::string& out, std::size_t i) {
+      put_f32_le(out, rgb[i].r);
+      put_f32_le(out, rgb[i].g);
+      put_f32_le(out, rgb[i].b);
+    });
+  } else {
+    write_hdr(path, width, height, rgb);
+  }
+}
+
+void write_depth_pfm(const std::string& path, const Frame& frame) {
+  check_buffer(path, frame.width, frame.height, frame.depth.size());
+  write_pfm(path, "Pf", frame.width, frame.height, 1,
+            [&](std::string& out, std::size_t i) { put_f32_le(out, frame.depth[i]); });
+}
+
+void write_coverage_png(const std::string& path, const Frame& frame) {
+  check_buffer(path, frame.width, frame.height, frame.coverage.size());
+  std::vector<unsigned char> bytes(frame.coverage.size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = frame.coverage[i] ? 255 : 0;
+  write_png(path, frame.width, frame.height, 1, bytes);
+}
+
+Image read_image(const std::string& path) {
+  const std::string ext = extension_of(path);
+  if (ext != ".png" && ext != ".pfm")
+    throw InputError(path, 0, "unsupported image type '" + ext + "' (supported: .png, .pfm)");
+  const std::vector<unsigned char> file = read_whole_file(path);
+  return ext == ".png" ? read_png(path, file) : read_pfm(path, file);
+}
+
+void write_file_atomic(const std::string& path, const void* bytes, std::size_t size) {
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  struct stat st {};
+  if (base.empty() || (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)))
+    throw OutputError(path + ": is a directory");
+
+  std::string temp;
+  Fd fd(create_temp(path, dir, base, temp));
+  const auto fail = [&](const std::string& what, int err) {
+    ::close(fd.release());
+    ::unlink(temp.c_str());
+    fail_write(path, what, err);
+  };
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  std::size_t left = size;
+  while (left > 0) {
+    const ssize_t n = ::write(fd.get(), p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write", errno);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  // fsync before rename: otherwise a crash can leave the new name pointing at
+  // an empty file on some file systems.
+  if (::fsync(fd.get()) != 0 && errno != EINVAL) fail("cannot sync", errno);
+  if (::close(fd.release()) != 0) {
+    const int err = errno;
+    ::unlink(temp.c_str());
+    fail_write(path, "cannot write", err);
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temp.c_str());
+    fail_write(path, "cannot replace the file", err);
+  }
+}
+
+}  // namespace shadelab

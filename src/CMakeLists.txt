@@ -2,6 +2,9 @@
 add_library(shadelab_core
   core/mesh.cpp
   core/suggest.cpp
+  core/strict_parse.cpp
+  analytic/ray_shapes.cpp
+  analytic/analytic_renderer.cpp
   illumination/lights.cpp
   illumination/registry.cpp
   pipeline/vertex_stage.cpp

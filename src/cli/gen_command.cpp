@@ -1,6 +1,131 @@
-// placeholder: being written
+// `shadelab gen SHAPE [params] -o FILE.obj`: writes a procedural mesh with
+// exact normals, the reference models for the shading comparisons.
+#include <charconv>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include <CLI/CLI.hpp>
+
 #include "cli/cli_common.h"
+#include "shadelab/error.h"
+#include "shadelab/generators.h"
+#include "shadelab/scene_file.h"
+
 namespace shadelab::cli {
-void add_gen_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+// Every shape's parameters; each subcommand binds only the ones it uses.
+struct GenOptions {
+  std::string output;
+  std::string center = "0,0,0";
+  bool no_normals = false;
+  float radius = 1.0f;
+  int segments = 64, rings = 32;  // sphere
+  int level = 4;                  // icosphere
+  float major = 1.0f, minor = 0.25f;
+  int major_segments = 64, minor_segments = 32;  // torus
+  float size = 2.0f;  // cube, plane: edge length, so both span [-1, 1] like the unit sphere
+  int subdiv = 1;
+  std::string diagonal = "forward";
+};
+
+std::string fmt(float v) {  // shortest exact text, so the header reproduces the file
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+void write(const std::string& shape, const GenOptions& o, const Mesh& mesh, const std::string& params) {
+  // The header records how to make the file again.
+  const std::string header = "shadelab gen " + shape + params + " --center " + o.center +
+                             (o.no_normals ? " --no-normals" : "") + "\ncounter-clockwise faces seen from outside" +
+                             (o.no_normals ? "; no normals (a loader computes smooth ones)" : "; exact unit normals");
+  write_obj(o.output, mesh, header, !o.no_normals);
+  std::cerr << "shadelab: " << shape << ": " << mesh.triangle_count() << " triangles, " << mesh.vertex_count()
+            << " vertices -> " << o.output << "\n";
+}
+
+CLI::App* add_shape(CLI::App& gen, const std::string& name, const std::string& description, GenOptions& o) {
+  CLI::App* sub = gen.add_subcommand(name, description);
+  sub->add_option("-o,--output", o.output, "Output OBJ file (replaced atomically)")->required();
+  sub->add_option("--center", o.center, "Center X,Y,Z")->capture_default_str();
+  sub->add_flag("--no-normals", o.no_normals,
+                "Omit the vn lines, so the loader computes smooth (area-weighted) normals instead");
+  sub->footer(kExitCodesHelp);
+  return sub;
+}
+
+}  // namespace
+
+void add_gen_command(CLI::App& app, int& exit_code) {
+  CLI::App* gen = app.add_subcommand(
+      "gen", "Write a procedural mesh (exact unit normals, counter-clockwise faces) as an OBJ file");
+  gen->require_subcommand(1);
+  gen->footer(kExitCodesHelp);
+  auto o = std::make_shared<GenOptions>();
+
+  // Runs one shape's generator under the exit-code mapping.
+  auto run = [o, &exit_code](const std::string& shape, auto make) {
+    return [o, &exit_code, shape, make] {
+      exit_code = guarded([&] {
+        const glm::vec3 center = parse_vec3(o->center, "--center");
+        std::string params;
+        const Mesh mesh = make(center, params);
+        write(shape, *o, mesh, params);
+        return static_cast<int>(kExitOk);
+      });
+    };
+  };
+
+  CLI::App* sphere = add_shape(*gen, "sphere", "UV sphere: 2 * segments * (rings - 1) triangles", *o);
+  sphere->add_option("--segments", o->segments, "Segments around the Y axis (>= 3)")->capture_default_str();
+  sphere->add_option("--rings", o->rings, "Rings from pole to pole (>= 2)")->capture_default_str();
+  sphere->add_option("--radius", o->radius, "Radius")->capture_default_str();
+  sphere->callback(run("sphere", [o](glm::vec3 c, std::string& p) {
+    p = " --segments " + std::to_string(o->segments) + " --rings " + std::to_string(o->rings) + " --radius " +
+        fmt(o->radius);
+    return make_uv_sphere(c, o->radius, o->segments, o->rings);
+  }));
+
+  CLI::App* ico = add_shape(*gen, "icosphere", "Subdivided icosahedron: 20 * 4^level triangles", *o);
+  ico->add_option("--level", o->level, "Subdivision level (0 = icosahedron)")->capture_default_str();
+  ico->add_option("--radius", o->radius, "Radius")->capture_default_str();
+  ico->callback(run("icosphere", [o](glm::vec3 c, std::string& p) {
+    p = " --level " + std::to_string(o->level) + " --radius " + fmt(o->radius);
+    return make_icosphere(c, o->radius, o->level);
+  }));
+
+  CLI::App* torus = add_shape(*gen, "torus", "Torus around +Y: 2 * major-segments * minor-segments triangles", *o);
+  torus->add_option("--major", o->major, "Major radius R (center to tube center)")->capture_default_str();
+  torus->add_option("--minor", o->minor, "Minor radius r (tube), < R")->capture_default_str();
+  torus->add_option("--major-segments", o->major_segments, "Segments around +Y (>= 3)")->capture_default_str();
+  torus->add_option("--minor-segments", o->minor_segments, "Segments around the tube (>= 3)")->capture_default_str();
+  torus->callback(run("torus", [o](glm::vec3 c, std::string& p) {
+    p = " --major " + fmt(o->major) + " --minor " + fmt(o->minor) + " --major-segments " +
+        std::to_string(o->major_segments) + " --minor-segments " + std::to_string(o->minor_segments);
+    return make_torus(c, o->major, o->minor, o->major_segments, o->minor_segments);
+  }));
+
+  CLI::App* cube = add_shape(*gen, "cube", "Axis-aligned cube, flat faces: 12 * subdiv^2 triangles", *o);
+  cube->add_option("--size", o->size, "Edge length")->capture_default_str();
+  cube->add_option("--subdiv", o->subdiv, "Quads per face edge (>= 1)")->capture_default_str();
+  cube->callback(run("cube", [o](glm::vec3 c, std::string& p) {
+    p = " --size " + fmt(o->size) + " --subdiv " + std::to_string(o->subdiv);
+    return make_cube(c, o->size, o->subdiv);
+  }));
+
+  CLI::App* plane = add_shape(*gen, "plane", "Square in the XZ plane facing +Y: 2 * subdiv^2 triangles", *o);
+  plane->add_option("--size", o->size, "Edge length")->capture_default_str();
+  plane->add_option("--subdiv", o->subdiv, "Quads per edge (>= 1)")->capture_default_str();
+  plane->add_option("--diagonal", o->diagonal,
+                    "Quad split: forward joins (x0,z0)-(x1,z1), backward joins (x1,z0)-(x0,z1)")
+      ->check(CLI::IsMember({"forward", "backward"}))
+      ->capture_default_str();
+  plane->callback(run("plane", [o](glm::vec3 c, std::string& p) {
+    p = " --size " + fmt(o->size) + " --subdiv " + std::to_string(o->subdiv) + " --diagonal " + o->diagonal;
+    return make_plane(c, o->size, o->subdiv, o->diagonal == "backward" ? Diagonal::backward : Diagonal::forward);
+  }));
+}
+
 }  // namespace shadelab::cli

@@ -36,7 +36,7 @@ dvec3 reference_shade(const Scene& s, dvec3 p, dvec3 n, bool clamp = true) {
   const dvec3 e = glm::normalize(dvec3(s.camera.eye) - p);
   dvec3 I = dvec3(m.ka) * dvec3(s.ambient);
   for (const Light& light : s.lights) {
-    dvec3 l, Ij;
+    dvec3 l(0.0), Ij(0.0);
     if (auto* pl = std::get_if<PointLight>(&light)) l = glm::normalize(dvec3(pl->position) - p), Ij = pl->color;
     if (auto* dl = std::get_if<DirectionalLight>(&light)) l = glm::normalize(dvec3(dl->direction)), Ij = dl->color;
     const double ndl = glm::dot(n, l);

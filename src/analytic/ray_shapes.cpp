@@ -74,8 +74,7 @@ int quartic_roots_in(const double c[5], double lo, double hi, double roots[4]) {
   edges[ne++] = lo;
   for (int i = 0; i < nc; ++i)
     if (crit[i] > lo && crit[i] < hi) edges[ne++] = crit[i];
-  edges[ne++] = hi;
-  std::sort(edges, edges + ne);
+  edges[ne++] = hi;  // already ascending: cubic() returns sorted roots
   int n = 0;
   for (int i = 0; i + 1 < ne; ++i) {
     const double a = edges[i], b = edges[i + 1];

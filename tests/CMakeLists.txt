@@ -13,3 +13,15 @@ target_compile_definitions(shadelab_tests PRIVATE
   SHADELAB_CLI="$<TARGET_FILE:shadelab>")
 add_dependencies(shadelab_tests shadelab)
 gtest_discover_tests(shadelab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# find_package(shadelab) after `cmake --install`: install into a scratch
+# prefix, build a separate consumer project against it, run it.
+set(SHADELAB_CONSUMER_DIR ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+add_test(NAME Install.FindPackageConsumerBuildsAndRuns
+  COMMAND sh -c "rm -rf '${SHADELAB_CONSUMER_DIR}' && \
+    '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${SHADELAB_CONSUMER_DIR}/prefix' >/dev/null && \
+    '${CMAKE_COMMAND}' -S '${CMAKE_CURRENT_SOURCE_DIR}/consumer' -B '${SHADELAB_CONSUMER_DIR}/build' -G '${CMAKE_GENERATOR}' \
+      -DCMAKE_PREFIX_PATH='${SHADELAB_CONSUMER_DIR}/prefix' >/dev/null && \
+    '${CMAKE_COMMAND}' --build '${SHADELAB_CONSUMER_DIR}/build' >/dev/null && \
+    '${SHADELAB_CONSUMER_DIR}/build/consumer'")
+set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)

@@ -1,9 +1,35 @@
 // shadelab: command-line front end. Each subcommand lives in its own file and
 // only parses flags, loads inputs, calls the library and writes outputs.
+#include <algorithm>
+#include <iostream>
+
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
 #include "shadelab/error.h"
+
+namespace {
+
+// CLI11 names unknown arguments but does not guess what was meant: for each
+// unknown --flag, suggest the closest flag of the subcommand in use.
+void suggest_flags(CLI::App& app, int argc, char** argv) {
+  CLI::App* sub = &app;
+  for (CLI::App* s : app.get_subcommands())
+    if (s->parsed()) sub = s;
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub->get_options())
+    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) continue;
+    arg = arg.substr(0, arg.find('='));
+    if (std::find(names.begin(), names.end(), arg) != names.end()) continue;
+    const std::string hint = shadelab::cli::closest(arg, names);
+    if (!hint.empty()) std::cerr << "shadelab: unknown flag " << arg << "; did you mean " << hint << "?\n";
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"shadelab: a CPU rasterizer for comparing flat, Gouraud and Phong shading"};
@@ -22,6 +48,10 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    app.exit(e);
+    suggest_flags(app, argc, argv);
+    return shadelab::kExitUsage;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return shadelab::kExitUsage;

@@ -25,3 +25,10 @@ add_test(NAME Install.FindPackageConsumerBuildsAndRuns
     '${CMAKE_COMMAND}' --build '${SHADELAB_CONSUMER_DIR}/build' >/dev/null && \
     '${SHADELAB_CONSUMER_DIR}/build/consumer'")
 set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)
+
+# Regenerate the golden images after an intended change.
+add_custom_target(update-goldens
+  COMMAND ${CMAKE_COMMAND} -E env SHADELAB_UPDATE_GOLDENS=1 $<TARGET_FILE:shadelab_tests> --gtest_filter=All/Golden.*
+  COMMAND git -C ${PROJECT_SOURCE_DIR} diff --stat -- tests/golden
+  DEPENDS shadelab_tests
+  COMMENT "Regenerating tests/golden (then: git diff --stat tests/golden)")

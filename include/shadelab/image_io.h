@@ -28,6 +28,9 @@ std::uint8_t to_byte(float v);
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb);
 // Depth as a one-channel PFM ("Pf"), window depth in [0,1].
 void write_depth_pfm(const std::string& path, const Frame& frame);
+// Color with coverage as alpha in one RGBA PNG (alpha 255 = covered), the
+// form the golden images use: `shadelab diff` reads the alpha as coverage.
+void write_png_rgba_coverage(const std::string& path, const Frame& frame);
 // Coverage as an 8-bit grey PNG: 255 covered, 0 background.
 void write_coverage_png(const std::string& path, const Frame& frame);
 

@@ -363,6 +363,16 @@ void write_depth_pfm(const std::string& path, const Frame& frame) {
             [&](std::string& out, std::size_t i) { put_f32_le(out, frame.depth[i]); });
 }
 
+void write_png_rgba_coverage(const std::string& path, const Frame& frame) {
+  check_buffer(path, frame.width, frame.height, frame.color.size());
+  std::vector<unsigned char> bytes(frame.color.size() * 4);
+  for (std::size_t i = 0; i < frame.color.size(); ++i) {
+    for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_byte(frame.color[i][c]);
+    bytes[i * 4 + 3] = frame.coverage[i] ? 255 : 0;
+  }
+  write_png(path, frame.width, frame.height, 4, bytes);
+}
+
 void write_coverage_png(const std::string& path, const Frame& frame) {
   check_buffer(path, frame.width, frame.height, frame.coverage.size());
   std::vector<unsigned char> bytes(frame.coverage.size());

@@ -19,6 +19,7 @@ add_library(shadelab_core
   io/scene_file.cpp
   gen/generators.cpp
   compare/diff.cpp
+  compare/convergence.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)
 set_target_properties(shadelab_core PROPERTIES OUTPUT_NAME shadelab EXPORT_NAME core)
@@ -37,6 +38,7 @@ add_executable(shadelab
   cli/render_command.cpp
   cli/gen_command.cpp
   cli/diff_command.cpp
+  cli/convergence_command.cpp
 )
 target_include_directories(shadelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab PRIVATE shadelab::core shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)

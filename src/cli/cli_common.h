@@ -28,5 +28,6 @@ extern const char* const kExitCodesHelp;
 void add_render_command(CLI::App& app, int& exit_code);
 void add_gen_command(CLI::App& app, int& exit_code);
 void add_diff_command(CLI::App& app, int& exit_code);
+void add_convergence_command(CLI::App& app, int& exit_code);
 
 }  // namespace shadelab::cli

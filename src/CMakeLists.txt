@@ -20,6 +20,10 @@ add_library(shadelab_core
   gen/generators.cpp
   compare/diff.cpp
   compare/convergence.cpp
+  compare/bench_sweep.cpp
+  compare/svg_chart.cpp
+  compare/contact_sheet.cpp
+  study/studies.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)
 set_target_properties(shadelab_core PROPERTIES OUTPUT_NAME shadelab EXPORT_NAME core)
@@ -39,6 +43,9 @@ add_executable(shadelab
   cli/gen_command.cpp
   cli/diff_command.cpp
   cli/convergence_command.cpp
+  cli/bench_command.cpp
+  cli/compare_command.cpp
+  cli/study_command.cpp
 )
 target_include_directories(shadelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab PRIVATE shadelab::core shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)

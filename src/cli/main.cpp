@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   shadelab::cli::add_gen_command(app, exit_code);
   shadelab::cli::add_diff_command(app, exit_code);
   shadelab::cli::add_convergence_command(app, exit_code);
+  shadelab::cli::add_bench_command(app, exit_code);
+  shadelab::cli::add_compare_command(app, exit_code);
+  shadelab::cli::add_study_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

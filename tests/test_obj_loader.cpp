@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -156,7 +157,10 @@ TEST_F(ObjLoader, TriangleQuadPentagonFanCounts) {
 TEST_F(ObjLoader, FaceWithMoreThan255Corners) {
   std::ostringstream obj;
   obj << "# 300-gon\n";
-  for (int i = 0; i < 300; ++i) obj << "v " << std::cos(i * 2 * M_PI / 300) << " " << std::sin(i * 2 * M_PI / 300) << " 0\n";
+  for (int i = 0; i < 300; ++i) {
+    const double a = i * 2 * std::numbers::pi / 300;
+    obj << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+  }
   obj << "f";
   for (int i = 1; i <= 300; ++i) obj << " " << i;
   obj << "\nf 1 2 3\n";
@@ -339,6 +343,20 @@ TEST_F(ObjLoaderMtl, FacesWithoutAKnownMaterialGetTheDefault) {
   EXPECT_EQ(r.mesh.vertex_material[r.mesh.triangles[1][0]], 0u);
   EXPECT_EQ(r.mesh.vertex_material[r.mesh.triangles[2][0]], 1u);
   EXPECT_TRUE(has_warning(r, "usemtl 'nosuch': no such material")) << all_warnings(r);
+}
+
+TEST_F(ObjLoaderMtl, TinyobjWarningsAreSummarized) {
+  std::string obj = std::string(kTwoQuads) + "l 1 2\n";
+  for (int i = 0; i < 15; ++i) obj += "usemtl m" + std::to_string(i) + "\nf 1 2 3\nusemtl m0\nf 1 3 4\n";
+  const ObjLoadResult r = load_obj(dir.write("w.obj", obj));
+  EXPECT_LE(r.warnings.size(), 13u) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "usemtl 'm0': no such material in the loaded MTL files; its faces use the default "
+                             "material (16 times)"))
+      << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "... and 5 more kinds of tinyobjloader warnings")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "ignored 1 line (l) and point (p) elements")) << all_warnings(r);
+  ASSERT_EQ(r.mesh.materials.size(), 1u);
+  EXPECT_EQ(r.mesh.triangle_count(), 30u);
 }
 
 TEST_F(ObjLoaderMtl, MissingFieldsAndShortForms) {

@@ -20,6 +20,7 @@ namespace shadelab {
 
 struct SceneSpec {
   std::optional<std::string> model;  // OBJ path (relative paths: relative to the scene file)
+  std::optional<float> crease_angle_deg;  // split computed normals above this angle (OBJ without normals)
   // camera
   std::optional<glm::vec3> eye, target, up;
   std::optional<float> fov_y_deg, near, far;

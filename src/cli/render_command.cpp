@@ -25,7 +25,7 @@ namespace {
 struct RenderArgs {
   std::string model, output, scene_file, depth_out, coverage_out, shape;
   std::string mode, lighting, terms, size, eye, target, up, ia, ka, kd, ks, background, interpolation;
-  std::optional<float> fov, near, far, shininess;
+  std::optional<float> fov, near, far, shininess, crease;
   std::vector<std::string> lights;
   int threads = 0, frames = 0, tile = 64;
   bool cull = false, no_renormalize = false;
@@ -81,6 +81,10 @@ SceneSpec spec_from_flags(const RenderArgs& a) {
   }
   if (!a.terms.empty()) s.terms = parse_terms(a.terms);
   if (a.cull) s.cull_back_faces = true;
+  if (a.crease) {
+    if (!(*a.crease >= 0.0f && *a.crease <= 180.0f)) throw UsageError("--crease-angle must be in [0, 180] degrees");
+    s.crease_angle_deg = *a.crease;
+  }
   return s;
 }
 
@@ -233,6 +237,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--tile-size", args->tile, "tile side in pixels (speed only; the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
+  cmd->add_option("--crease-angle", args->crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
   cmd->add_option("--max-size", args->limits.max_image_side, "limit: image side in pixels (default 16384)");
   cmd->add_option("--max-triangles", args->limits.max_triangles, "limit: triangles after triangulation (default 5e7)");
   cmd->add_option("--max-file-mb", args->max_file_mb, "limit: input file size in MiB (default 1024)");

@@ -563,7 +563,7 @@ glm::mat4 read_transform(const Reader& r, const Node& n) {
 
 SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file) {
   SceneSpec s;
-  r.keys(root, {"comment", "model", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
+  r.keys(root, {"comment", "model", "crease_angle", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
   if (auto v = r.get(root, "comment")) r.string(*v);
   if (auto v = r.get(root, "model")) {
     const std::string model = r.string(*v);
@@ -571,6 +571,10 @@ SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file)
     std::filesystem::path p(model);
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;  // relative to the scene file
     s.model = p.string();
+  }
+  if (auto v = r.get(root, "crease_angle")) {
+    s.crease_angle_deg = r.number(*v);
+    if (!(*s.crease_angle_deg >= 0.0f && *s.crease_angle_deg <= 180.0f)) r.fail(*v, "must be in [0, 180] degrees");
   }
   if (auto v = r.get(root, "camera")) read_camera(r, *v, s);
   if (auto v = r.get(root, "image")) read_image(r, *v, s);
@@ -782,6 +786,7 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   take(base.lighting, over.lighting);
   take(base.terms, over.terms);
   take(base.cull_back_faces, over.cull_back_faces);
+  take(base.crease_angle_deg, over.crease_angle_deg);
   const MaterialOverride& m = over.material;
   if (m.has_ka) base.material.has_ka = true, base.material.ka = m.ka;
   if (m.has_kd) base.material.has_kd = true, base.material.kd = m.kd;
@@ -961,6 +966,7 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
   if (spec.model) {
     ObjLoadOptions options;
     options.limits = limits;
+    if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
     ObjLoadResult loaded = load_obj(*spec.model, options);
     sc.mesh = std::move(loaded.mesh);
     out.warnings.insert(out.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());

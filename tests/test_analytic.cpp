@@ -11,6 +11,7 @@
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
+#include "lecture_equation.h"
 #include "shadelab/render.h"
 
 using namespace shadelab;
@@ -29,21 +30,6 @@ Scene lit_scene() {
   return s;
 }
 
-// The lecture's equation in double precision, written independently of the renderer.
-dvec3 equation(const Scene& s, dvec3 p, dvec3 n) {
-  const Material& m = s.mesh.materials[0];
-  const dvec3 e = glm::normalize(dvec3(s.camera.eye) - p);
-  dvec3 I = dvec3(m.ka) * dvec3(s.ambient);
-  for (const Light& light : s.lights) {
-    dvec3 l(0.0), Ij(0.0);
-    if (auto* pl = std::get_if<PointLight>(&light)) l = glm::normalize(dvec3(pl->position) - p), Ij = pl->color;
-    if (auto* dl = std::get_if<DirectionalLight>(&light)) l = glm::normalize(dvec3(dl->direction)), Ij = dl->color;
-    const double ndl = glm::dot(n, l);
-    const double spec = ndl > 0 ? std::pow(std::max(glm::dot(n, glm::normalize(l + e)), 0.0), double(m.shininess)) : 0.0;
-    I += Ij * (dvec3(m.kd) * std::max(ndl, 0.0) + dvec3(m.ks) * spec);
-  }
-  return glm::clamp(I, 0.0, 1.0);
-}
 
 Image to_image(const Frame& f) {
   Image im;
@@ -122,7 +108,7 @@ TEST(Analytic, SphereMatchesTheEquationWithinOneLsbOnInteriorPixels) {
       ASSERT_EQ(f.coverage[f.index(x, y)] != 0, hit) << x << "," << y;
       if (!hit || disc < 0.01) continue;  // the silhouette ring is not "interior"
       const dvec3 p = o + (-b - std::sqrt(disc)) * d;
-      const dvec3 want = equation(s, p, glm::normalize(p));
+      const dvec3 want = lecture_equation(s, p, glm::normalize(p));
       const vec3 got = f.color[f.index(x, y)];
       worst = std::max({worst, std::fabs(got.r - want.r), std::fabs(got.g - want.g), std::fabs(got.b - want.b)});
       ++compared;

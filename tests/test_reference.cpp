@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "shadelab/generators.h"
+#include "lecture_equation.h"
 #include "shadelab/render.h"
 
 using namespace shadelab;
@@ -30,22 +31,6 @@ Scene sphere_scene(int segments, int rings) {
   return s;
 }
 
-// I = k_a I_a + sum_j I_j (k_d max(n.l,0) + k_s max(n.h,0)^m [n.l > 0]), clamped.
-dvec3 reference_shade(const Scene& s, dvec3 p, dvec3 n, bool clamp = true) {
-  const Material& m = s.mesh.materials[0];
-  const dvec3 e = glm::normalize(dvec3(s.camera.eye) - p);
-  dvec3 I = dvec3(m.ka) * dvec3(s.ambient);
-  for (const Light& light : s.lights) {
-    dvec3 l(0.0), Ij(0.0);
-    if (auto* pl = std::get_if<PointLight>(&light)) l = glm::normalize(dvec3(pl->position) - p), Ij = pl->color;
-    if (auto* dl = std::get_if<DirectionalLight>(&light)) l = glm::normalize(dvec3(dl->direction)), Ij = dl->color;
-    const double ndl = glm::dot(n, l);
-    const dvec3 h = glm::normalize(l + e);
-    const double spec = ndl > 0 ? std::pow(std::max(glm::dot(n, h), 0.0), double(m.shininess)) : 0.0;
-    I += Ij * (dvec3(m.kd) * std::max(ndl, 0.0) + dvec3(m.ks) * spec);
-  }
-  return clamp ? glm::clamp(I, 0.0, 1.0) : I;
-}
 
 struct Hit {
   bool hit = false;
@@ -125,7 +110,7 @@ TEST(Reference, PhongMatchesIndependentPerPixelEvaluation) {
     const double w0 = 1 - h.u - h.v;
     const dvec3 p = w0 * dvec3(s.mesh.positions[t.x]) + h.u * dvec3(s.mesh.positions[t.y]) + h.v * dvec3(s.mesh.positions[t.z]);
     const dvec3 n = glm::normalize(w0 * dvec3(s.mesh.normals[t.x]) + h.u * dvec3(s.mesh.normals[t.y]) + h.v * dvec3(s.mesh.normals[t.z]));
-    return reference_shade(s, p, n);
+    return lecture_equation(s, p, n);
   });
   ASSERT_GT(c.compared, 1500);
   // Stated tolerance: the only differences are float rounding and the 1/256
@@ -141,7 +126,7 @@ TEST(Reference, GouraudMatchesIndependentPerVertexEvaluation) {
   const Frame f = render(s, rs);
   const Comparison c = compare(s, f, [&](const Hit& h) {
     const auto t = s.mesh.triangles[h.tri];
-    auto vertex_color = [&](unsigned i) { return reference_shade(s, dvec3(s.mesh.positions[i]), dvec3(s.mesh.normals[i])); };
+    auto vertex_color = [&](unsigned i) { return lecture_equation(s, dvec3(s.mesh.positions[i]), dvec3(s.mesh.normals[i])); };
     const double w0 = 1 - h.u - h.v;  // clamped per vertex, then interpolated
     return w0 * vertex_color(t.x) + h.u * vertex_color(t.y) + h.v * vertex_color(t.z);
   });
@@ -158,7 +143,7 @@ TEST(Reference, FlatUsesCentroidAndFaceNormal) {
   const Comparison c = compare(s, f, [&](const Hit& h) {
     const auto t = s.mesh.triangles[h.tri];
     const dvec3 a(s.mesh.positions[t.x]), b(s.mesh.positions[t.y]), cc(s.mesh.positions[t.z]);
-    return reference_shade(s, (a + b + cc) / 3.0, glm::normalize(glm::cross(b - a, cc - a)));
+    return lecture_equation(s, (a + b + cc) / 3.0, glm::normalize(glm::cross(b - a, cc - a)));
   });
   ASSERT_GT(c.compared, 1000);
   EXPECT_LT(c.max_err, 1.0 / 255);

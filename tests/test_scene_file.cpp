@@ -515,7 +515,14 @@ TEST(SceneFile, ResolveDefaults) {
   EXPECT_EQ(r.settings.width, 320);
   EXPECT_EQ(r.settings.lighting, "blinn-phong");
   EXPECT_EQ(r.scene.camera.target, glm::vec3(0.0f));
-  expect_corners_visible(Bounds{glm::vec3(-1), glm::vec3(1), false}, r.scene.camera, 320.0f / 200.0f);
+  // The default model is a unit sphere: framed by its tight radius, every
+  // vertex is in view (its bounding box corners need not be).
+  const glm::mat4 vp = r.scene.camera.projection(320.0f / 200.0f) * r.scene.camera.view();
+  for (const glm::vec3& v : r.scene.mesh.positions) {
+    const glm::vec4 p = vp * glm::vec4(v, 1.0f);
+    ASSERT_GT(p.w, 0.0f);
+    for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(p[k]), p.w) << "vertex axis " << k;
+  }
 }
 
 TEST(SceneFile, ResolveAppliesTheSpec) {

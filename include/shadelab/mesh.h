@@ -31,6 +31,10 @@ void compute_smooth_normals(Mesh& mesh);
 struct Bounds {
   glm::vec3 min{0.0f}, max{0.0f};
   bool empty = true;
+  // Distance from the box center to the farthest point, when known (0 =
+  // unknown: half the diagonal is used). Framing a sphere by its box alone
+  // would leave it sqrt(3) times too small in the image.
+  float radius = 0.0f;
 };
 Bounds mesh_bounds(const Mesh& mesh);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
 #include <glm/common.hpp>
 #include <glm/vec3.hpp>
 
@@ -88,6 +89,9 @@ Bounds mesh_bounds(const Mesh& mesh) {
       b.max = glm::max(b.max, p);
     }
   }
+  const glm::vec3 center = 0.5f * (b.min + b.max);
+  for (const glm::vec3& p : mesh.positions)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) b.radius = std::max(b.radius, glm::length(p - center));
   return b;
 }
 

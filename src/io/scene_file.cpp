@@ -673,8 +673,8 @@ struct Sphere {
 Sphere bounding_sphere(const Bounds& b) {
   Sphere s;
   s.center = 0.5f * (b.min + b.max);
-  s.radius = 0.5f * glm::length(b.max - b.min);
-  if (!(s.radius > 0.0f)) s.radius = 1.0f;  // a single point: pretend it is a unit ball
+  s.radius = b.radius > 0.0f ? b.radius : 0.5f * glm::length(b.max - b.min);
+  if (!(s.radius > 0.0f && std::isfinite(s.radius))) s.radius = 1.0f;  // a single point: pretend it is a unit ball
   return s;
 }
 
@@ -993,7 +993,8 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
                      " MiB (raise it with --max-memory-mb)");
 
   sc.model = spec.model_transform.value_or(glm::mat4(1.0f));
-  const Bounds bounds = transform_bounds(mesh_bounds(sc.mesh), sc.model);
+  // Without a transform the mesh's own tight radius frames it best.
+  const Bounds bounds = spec.model_transform ? transform_bounds(mesh_bounds(sc.mesh), sc.model) : mesh_bounds(sc.mesh);
 
   // Camera: each field from the spec if given, else from framing the bounds.
   const float fov = spec.fov_y_deg.value_or(Camera{}.fov_y_deg);

@@ -42,3 +42,7 @@ if(SHADELAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(SHADELAB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -13,6 +13,7 @@ add_library(shadelab_core
   pipeline/rasterizer.cpp
   pipeline/resolve.cpp
   pipeline/renderer.cpp
+  pipeline/build_info.cpp
   core/camera.cpp
   io/obj_loader.cpp
   io/image_io.cpp

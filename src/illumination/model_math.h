@@ -47,9 +47,13 @@ inline float pow01(float x, float m) {
   const float y_raw = m * log2x;
   const float y = y_raw < -126.0f ? -126.0f : (y_raw > 0.0f ? 0.0f : y_raw);
   const std::int32_t k = static_cast<std::int32_t>(y - 0.5f);
-  const float r = (y - static_cast<float>(k)) * 0.693147181f;  // r in natural-log units
+  // float(k), written as float(k + 127) - 127 (exact: k + 127 is in [1, 127]) so
+  // that the compiler does not turn float(int(.)) into a trunc() call, which
+  // with SSE4.1 and later stops it from vectorizing the callers' loops.
+  const std::int32_t biased = k + 127;
+  const float r = (y - (static_cast<float>(biased) - 127.0f)) * 0.693147181f;  // r in natural-log units
   const float p = 1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f + r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
-  const float scale = std::bit_cast<float>(static_cast<std::uint32_t>(k + 127) << 23);
+  const float scale = std::bit_cast<float>(static_cast<std::uint32_t>(biased) << 23);
   const float result = p * scale;
   // Exact conventions at the ends: x <= 0 gives 0 (1 when m == 0), y at the
   // underflow floor gives 0, x >= 1 gives 1.

@@ -1,52 +1,204 @@
 #include "pipeline/rasterizer.h"
 
 #include <algorithm>
+#include <cstring>
+
+#include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
+
+// The lane helpers below pass vector values; they are always inlined, so the
+// ABI note about vector arguments without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace shadelab {
 
 void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int capacity_side) {
   x0 = tile_x0, y0 = tile_y0, w = width, h = height;
-  const std::size_t cap = static_cast<std::size_t>(capacity_side) * static_cast<std::size_t>(capacity_side);
+  // Padding: the rasterizer reads and writes back whole lane groups, up to
+  // kRasterLanes - 1 pixels past a row's end (into the next row, or here).
+  const std::size_t cap =
+      static_cast<std::size_t>(capacity_side) * static_cast<std::size_t>(capacity_side) + kRasterLanes;
   if (depth.size() < cap) {
     depth.resize(cap);
     vis.resize(cap);
+    w0.resize(cap);
+    w1.resize(cap);
+    w2.resize(cap);
   }
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  std::fill_n(depth.begin(), n, 1.0f);
-  std::fill_n(vis.begin(), n, nullptr);
+  std::fill_n(depth.begin(), n + kRasterLanes, 1.0f);
+  std::fill_n(vis.begin(), n + kRasterLanes, 0u);
 }
 
 namespace {
 
-// Int is int32_t for small pieces (edge values proven to fit at setup) and
-// int64_t otherwise; both give the same integers, hence the same image.
-template <class Int>
-void rasterize_span(const TriSetup& t, TileBuffers& tile, int px0, int py0, int px1, int py1) {
-  Int step_x[3], step_y[3], row[3], bias[3];
+struct Span {
+  int px0, py0, px1, py1;
+};
+
+// Pieces whose edge values provably fit in 32 bits (nearly all): a row is
+// processed in groups of L pixels, as GCC vector-extension values (lowered to
+// SSE2, AVX2 or AVX-512 instructions by the function's target; the same IEEE
+// operations in every case). Every lane computes its edge values, the depth
+// and the barycentric numerators, and the depth test selects, per lane,
+// between the new and the old values. Edge values are accumulated in
+// uint32_t lanes (exact: setup proved every value met fits in int32; wrapping
+// is well defined).
+template <int L>
+struct Lanes;
+template <>
+struct Lanes<4> {
+  typedef float F __attribute__((vector_size(16)));
+  typedef std::int32_t I __attribute__((vector_size(16)));
+  typedef std::uint32_t U __attribute__((vector_size(16)));
+  static constexpr I index = {0, 1, 2, 3};
+};
+template <>
+struct Lanes<8> {
+  typedef float F __attribute__((vector_size(32)));
+  typedef std::int32_t I __attribute__((vector_size(32)));
+  typedef std::uint32_t U __attribute__((vector_size(32)));
+  static constexpr I index = {0, 1, 2, 3, 4, 5, 6, 7};
+};
+
+template <class V, class T>
+[[gnu::always_inline]] inline V load_lanes(const T* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V, class T>
+[[gnu::always_inline]] inline void store_lanes(T* p, const V& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+template <int L, bool Persp>
+[[gnu::always_inline]] inline std::uint64_t raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id,
+                                                          const Span& s) {
+  using F = typename Lanes<L>::F;
+  using I = typename Lanes<L>::I;
+  using U = typename Lanes<L>::U;
+  std::uint32_t sx[3], sy[3], row[3], bias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dx
+    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dy
+    bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;                                            // -1
+    row[k] = static_cast<std::uint32_t>(t.e[k]) + static_cast<std::uint32_t>(s.px0 - t.x0) * sx[k] +
+             static_cast<std::uint32_t>(s.py0 - t.y0) * sy[k];
+  }
+  const I lane_index = Lanes<L>::index;
+  const U lane_u = (U)lane_index;
+  const U lane0 = lane_u * sx[0], lane1 = lane_u * sx[1], lane2 = lane_u * sx[2];
+  const std::uint32_t gx0 = static_cast<std::uint32_t>(L) * sx[0], gx1 = static_cast<std::uint32_t>(L) * sx[1],
+                      gx2 = static_cast<std::uint32_t>(L) * sx[2];
+  const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
+  const float q0 = t.q[0], q1 = t.q[1], q2 = t.q[2];
+  const std::uint32_t b0 = bias[0], b1 = bias[1], b2 = bias[2];
+  const int span = s.px1 - s.px0;
+  float* depth = tile.depth.data();
+  std::uint32_t* vis = tile.vis.data();
+  float* W0 = tile.w0.data();
+  float* W1 = tile.w1.data();
+  float* W2 = tile.w2.data();
+  I passes = I{};
+  const I idv = I{} + static_cast<std::int32_t>(id);
+  for (int y = s.py0; y <= s.py1; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
+                             static_cast<std::size_t>(s.px0 - tile.x0);
+    std::uint32_t g0 = row[0], g1 = row[1], g2 = row[2];
+    for (int xs = 0; xs <= span; xs += L) {
+      const std::size_t i = base + static_cast<std::size_t>(xs);
+      const U e0 = g0 + lane0, e1 = g1 + lane1, e2 = g2 + lane2;
+      // Depth and weights from the unbiased edge values.
+      const F f0 = __builtin_convertvector((I)(e0 - b0), F);
+      const F f1 = __builtin_convertvector((I)(e1 - b1), F);
+      const F f2 = __builtin_convertvector((I)(e2 - b2), F);
+      const F z = z0 + f1 * dz1 + f2 * dz2;
+      const F old = load_lanes<F>(depth + i);
+      const U all = e0 | e1 | e2;
+      const I pass = ((I)all >= 0) & (lane_index <= span - xs) & (z < old);
+      store_lanes(depth + i, pass ? z : old);
+      store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
+      store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
+      store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
+      store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
+      passes -= pass;  // pass lanes are -1
+      g0 += gx0, g1 += gx1, g2 += gx2;
+    }
+    row[0] += sy[0], row[1] += sy[1], row[2] += sy[2];
+  }
+  std::uint64_t fragments = 0;
+  for (int l = 0; l < L; ++l) fragments += static_cast<std::uint32_t>(passes[l]);
+  return fragments;
+}
+
+// Tiny pieces whose covered centers (at most 4) setup already found: the
+// same edge values, depth and weights as raster_narrow, one center at a time.
+template <bool Persp>
+[[gnu::always_inline]] inline std::uint64_t raster_micro(const TriSetup& t, TileBuffers& tile, std::uint32_t id) {
+  std::uint32_t sx[3], sy[3], bias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
+    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
+    bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;
+  }
+  std::uint64_t fragments = 0;
+  for (unsigned m = t.micro; m != 0; m &= m - 1) {
+    const unsigned bit = static_cast<unsigned>(__builtin_ctz(m));
+    const int i = static_cast<int>(bit & 1u), j = static_cast<int>(bit >> 1);
+    const int x = t.x0 + i, y = t.y0 + j;
+    if (x < tile.x0 || x >= tile.x0 + tile.w || y < tile.y0 || y >= tile.y0 + tile.h) continue;
+    const std::uint32_t ui = static_cast<std::uint32_t>(i), uj = static_cast<std::uint32_t>(j);
+    const std::uint32_t e0 = static_cast<std::uint32_t>(t.e[0]) + ui * sx[0] + uj * sy[0];
+    const std::uint32_t e1 = static_cast<std::uint32_t>(t.e[1]) + ui * sx[1] + uj * sy[1];
+    const std::uint32_t e2 = static_cast<std::uint32_t>(t.e[2]) + ui * sx[2] + uj * sy[2];
+    const float f0 = static_cast<float>(static_cast<std::int32_t>(e0 - bias[0]));
+    const float f1 = static_cast<float>(static_cast<std::int32_t>(e1 - bias[1]));
+    const float f2 = static_cast<float>(static_cast<std::int32_t>(e2 - bias[2]));
+    const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
+    const std::size_t idx = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
+                            static_cast<std::size_t>(x - tile.x0);
+    if (z < tile.depth[idx]) {
+      tile.depth[idx] = z;
+      tile.vis[idx] = id;
+      tile.w0[idx] = Persp ? f0 * t.q[0] : f0;
+      tile.w1[idx] = Persp ? f1 * t.q[1] : f1;
+      tile.w2[idx] = Persp ? f2 * t.q[2] : f2;
+      ++fragments;
+    }
+  }
+  return fragments;
+}
+
+// Huge pieces (beyond 32 bits): one pixel at a time in 64-bit integers.
+std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s, bool persp) {
+  std::int64_t step_x[3], step_y[3], row[3], bias[3];
   for (int k = 0; k < 3; ++k) {
     const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
     const std::int64_t dx = t.X[k2] - t.X[k1], dy = t.Y[k2] - t.Y[k1];
-    step_x[k] = static_cast<Int>(-dy * kSubpixel);  // dE/dx for one pixel
-    step_y[k] = static_cast<Int>(dx * kSubpixel);   // dE/dy for one pixel
-    // Pixels exactly on an edge belong to it only if it is top-left:
-    // E >= 0 there, E > 0 (E - 1 >= 0 on integers) elsewhere.
+    step_x[k] = -dy * kSubpixel;
+    step_y[k] = dx * kSubpixel;
     bias[k] = ((t.top_left >> k) & 1u) ? 0 : -1;
-    row[k] = static_cast<Int>(edge_value(t, k, std::int64_t{px0} * kSubpixel + kHalfPixel,
-                                         std::int64_t{py0} * kSubpixel + kHalfPixel) + bias[k]);
+    row[k] = edge_value(t, k, std::int64_t{s.px0} * kSubpixel + kHalfPixel, std::int64_t{s.py0} * kSubpixel + kHalfPixel) +
+             bias[k];
   }
-  const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
   std::uint64_t fragments = 0;
-  for (int y = py0; y <= py1; ++y) {
-    Int e0 = row[0], e1 = row[1], e2 = row[2];
+  for (int y = s.py0; y <= s.py1; ++y) {
+    std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
     const std::size_t base = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w);
-    for (int x = px0; x <= px1; ++x) {
+    for (int x = s.px0; x <= s.px1; ++x) {
       if ((e0 | e1 | e2) >= 0) {
-        // Depth from the unbiased edge values: the same float whatever Int is.
-        const float z = z0 + static_cast<float>(e1 - bias[1]) * dz1 + static_cast<float>(e2 - bias[2]) * dz2;
+        const float f1 = static_cast<float>(e1 - bias[1]), f2 = static_cast<float>(e2 - bias[2]);
+        const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
         const std::size_t i = base + static_cast<std::size_t>(x - tile.x0);
         if (z < tile.depth[i]) {
+          const float f0 = static_cast<float>(e0 - bias[0]);
           tile.depth[i] = z;
-          tile.vis[i] = &t;
+          tile.vis[i] = id;
+          tile.w0[i] = persp ? f0 * t.q[0] : f0;
+          tile.w1[i] = persp ? f1 * t.q[1] : f1;
+          tile.w2[i] = persp ? f2 * t.q[2] : f2;
           ++fragments;
         }
       }
@@ -54,19 +206,95 @@ void rasterize_span(const TriSetup& t, TileBuffers& tile, int px0, int py0, int 
     }
     row[0] += step_y[0], row[1] += step_y[1], row[2] += step_y[2];
   }
+  return fragments;
+}
+
+[[gnu::always_inline]] inline bool clip_span(const TriSetup& t, const TileBuffers& tile, Span& s) {
+  s.px0 = std::max<int>(t.x0, tile.x0), s.px1 = std::min<int>(t.x1, tile.x0 + tile.w - 1);
+  s.py0 = std::max<int>(t.y0, tile.y0), s.py1 = std::min<int>(t.y1, tile.y0 + tile.h - 1);
+  return s.px0 <= s.px1 && s.py0 <= s.py1;
+}
+
+template <int L, bool Persp>
+[[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count,
+                                                    int tile_index, TileBuffers& tile) {
+  std::uint64_t fragments = 0;
+  const std::size_t ti = static_cast<std::size_t>(tile_index);
+  for (std::uint32_t c = 0; c < chunk_count; ++c) {
+    const SetupChunk& ch = chunks[c];
+    const std::uint32_t begin = ch.offsets[ti], end = ch.offsets[ti + 1];
+    const TriSetup* tris = ch.tris.data();
+    const std::uint32_t* items = ch.items.data();
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const std::uint32_t index = items[k];
+      const TriSetup& t = tris[index];
+      const std::uint32_t id = piece_id(c, index);
+      if (t.micro) {
+        fragments += raster_micro<Persp>(t, tile, id);
+        continue;
+      }
+      Span s;
+      if (!clip_span(t, tile, s)) continue;
+      if (t.wide)
+        fragments += raster_wide(t, tile, id, s, Persp);
+      else
+        fragments += raster_narrow<L, Persp>(t, tile, id, s);
+    }
+  }
   tile.fragments += fragments;
+}
+
+using TileFn = void (*)(const std::vector<SetupChunk>&, std::uint32_t, int, TileBuffers&);
+
+template <bool Persp>
+void raster_tile_baseline(const std::vector<SetupChunk>& c, std::uint32_t n, int t, TileBuffers& tile) {
+  raster_tile_body<4, Persp>(c, n, t, tile);
+}
+#if SHADELAB_ISA_DISPATCH
+template <bool Persp>
+[[SHADELAB_TARGET_AVX2]] void raster_tile_avx2(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+                                               TileBuffers& tile) {
+  raster_tile_body<8, Persp>(c, n, t, tile);
+}
+template <bool Persp>
+[[SHADELAB_TARGET_AVX512]] void raster_tile_avx512(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+                                                   TileBuffers& tile) {
+  raster_tile_body<8, Persp>(c, n, t, tile);
+}
+#endif
+
+template <bool Persp>
+TileFn pick() {
+#if SHADELAB_ISA_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return &raster_tile_avx512<Persp>;
+    case KernelIsa::avx2: return &raster_tile_avx2<Persp>;
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return &raster_tile_baseline<Persp>;
 }
 
 }  // namespace
 
-void rasterize(const TriSetup& t, TileBuffers& tile) {
-  const int px0 = std::max<int>(t.x0, tile.x0), px1 = std::min<int>(t.x1, tile.x0 + tile.w - 1);
-  const int py0 = std::max<int>(t.y0, tile.y0), py1 = std::min<int>(t.y1, tile.y0 + tile.h - 1);
-  if (px0 > px1 || py0 > py1) return;
+void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool perspective_correct) {
+  if (t.micro) {
+    tile.fragments += perspective_correct ? raster_micro<true>(t, tile, id) : raster_micro<false>(t, tile, id);
+    return;
+  }
+  Span s;
+  if (!clip_span(t, tile, s)) return;
   if (t.wide)
-    rasterize_span<std::int64_t>(t, tile, px0, py0, px1, py1);
+    tile.fragments += raster_wide(t, tile, id, s, perspective_correct);
+  else if (perspective_correct)
+    tile.fragments += raster_narrow<4, true>(t, tile, id, s);
   else
-    rasterize_span<std::int32_t>(t, tile, px0, py0, px1, py1);
+    tile.fragments += raster_narrow<4, false>(t, tile, id, s);
+}
+
+void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index, TileBuffers& tile,
+                    bool perspective_correct) {
+  (perspective_correct ? pick<true>() : pick<false>())(chunks, chunk_count, tile_index, tile);
 }
 
 }  // namespace shadelab

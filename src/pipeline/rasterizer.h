@@ -1,6 +1,13 @@
 // Stage 4: coverage and depth, one tile at a time. For every pixel of the
 // tile the rasterizer keeps the nearest piece so far (depth test LESS, as
 // OpenGL's default); nothing is shaded yet, so hidden pixels cost no lighting.
+//
+// Besides depth and the piece id it keeps, per pixel, the three values the
+// resolve stage turns into perspective-correct barycentrics: w_k = E_k / w_k
+// (E_k the exact integer edge function at the pixel center, 1/w_k the vertex's
+// q), or E_k itself for affine interpolation. They are computed from the same
+// integers and with the same float operations the resolve stage used to do,
+// so the image is unchanged; the rasterizer just has them at hand, in lanes.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -9,18 +16,26 @@
 
 namespace shadelab {
 
-// One tile's working set, sized tile x tile, owned by one thread.
+// One tile's working set, sized tile x tile (plus a lane group of padding),
+// owned by one thread. Row r of the tile starts at index r * w.
 struct TileBuffers {
-  int x0 = 0, y0 = 0, w = 0, h = 0;  // the tile's pixel rectangle
-  std::vector<float> depth;          // window depth, cleared to 1 (glClearDepth default)
-  std::vector<const TriSetup*> vis;  // the piece visible at each pixel, or null
-  std::uint64_t fragments = 0;       // depth-test passes
+  int x0 = 0, y0 = 0, w = 0, h = 0;     // the tile's pixel rectangle
+  std::vector<float> depth;             // window depth, cleared to 1 (glClearDepth default)
+  std::vector<std::uint32_t> vis;       // piece_id() of the piece visible at each pixel, 0 = none
+  std::vector<float> w0, w1, w2;        // barycentric numerators at the visible piece (not cleared)
+  std::uint64_t fragments = 0;          // depth-test passes
 
   void reset(int tile_x0, int tile_y0, int width, int height, int capacity_side);
 };
 
 // Rasterizes piece `t` into the tile: exact fixed-point edge tests with the
-// top-left fill rule, so pieces sharing an edge cover each pixel once.
-void rasterize(const TriSetup& t, TileBuffers& tile);
+// top-left fill rule, so pieces sharing an edge cover each pixel once. `id`
+// is what the visibility buffer records for it.
+void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id = 1, bool perspective_correct = true);
+
+// Rasterizes every piece binned to tile `tile_index`, chunk by chunk in input
+// order, with the widest instruction set the CPU has (same result for all).
+void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index,
+                    TileBuffers& tile, bool perspective_correct);
 
 }  // namespace shadelab

@@ -21,8 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-constexpr std::uint32_t kChunkTriangles = 8192;
-
 ShadeMaterial fold_terms(const Material& m, const Terms& terms, glm::vec3 ambient) {
   ShadeMaterial s;
   s.ambient = terms.ambient ? m.ka * ambient : glm::vec3(0.0f);  // k_a I_a
@@ -59,6 +57,8 @@ struct Renderer::Impl {
   std::vector<SetupChunk> chunks;
   std::vector<glm::vec3> flat_colors;
   std::vector<TileBuffers> tiles;  // one per thread
+  std::vector<ResolveScratch> scratch;  // one per thread
+  std::vector<const TriSetup*> chunk_tris;
   ShadeEnv env;
   std::vector<ShadeMaterial> materials;
 
@@ -116,8 +116,12 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   // 4-5. per tile: rasterize every binned piece in input order, then resolve
   t0 = Clock::now();
   if (tiles.size() < static_cast<std::size_t>(threads)) tiles.resize(static_cast<std::size_t>(threads));
+  if (scratch.size() < static_cast<std::size_t>(threads)) scratch.resize(static_cast<std::size_t>(threads));
+  chunk_tris.resize(chunk_count);
+  for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_tris[c] = chunks[c].tris.data();
   ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
-                   settings.perspective_correct, settings.renormalize, &env, &materials, model->shade};
+                   settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
+                   chunk_tris.data()};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
@@ -128,12 +132,9 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     const auto r0 = Clock::now();
     tile.reset(x0, y0, std::min(grid.tile, settings.width - x0), std::min(grid.tile, settings.height - y0), grid.tile);
     tile.fragments = 0;
-    for (std::uint32_t c = 0; c < chunk_count; ++c) {
-      const SetupChunk& ch = chunks[c];
-      for (std::uint32_t k = ch.offsets[t]; k < ch.offsets[t + 1]; ++k) rasterize(ch.tris[ch.items[k]], tile);
-    }
+    rasterize_tile(chunks, chunk_count, t, tile, settings.perspective_correct);
     const auto r1 = Clock::now();
-    visible += resolve_tile(rin, tile, frame);
+    visible += resolve_tile(rin, tile, frame, scratch[static_cast<std::size_t>(omp_get_thread_num())]);
     fragments += tile.fragments;
     raster_ms += std::chrono::duration<double, std::milli>(r1 - r0).count();
     shade_ms += ms_since(r1);

@@ -1,56 +1,118 @@
 #include "pipeline/resolve.h"
 
+#include <cstring>
+#include <type_traits>
+
 namespace shadelab {
-
-glm::vec3 pixel_weights(const TriSetup& t, const std::vector<SetupChunk>& chunks, int x, int y,
-                        bool perspective_correct) {
-  const std::int64_t px = std::int64_t{x} * kSubpixel + kHalfPixel;
-  const std::int64_t py = std::int64_t{y} * kSubpixel + kHalfPixel;
-  // Screen-space barycentrics are E_k / area. Attributes divided by w are
-  // affine in screen space, so the perspective-correct weight of vertex k is
-  // (E_k / w_k) / sum_j (E_j / w_j)  (Heckbert & Moreton 1991).
-  float w0 = static_cast<float>(edge_value(t, 0, px, py));
-  float w1 = static_cast<float>(edge_value(t, 1, px, py));
-  float w2 = static_cast<float>(edge_value(t, 2, px, py));
-  if (perspective_correct) {
-    w0 *= t.q[0];
-    w1 *= t.q[1];
-    w2 *= t.q[2];
-  }
-  const float inv = 1.0f / (w0 + w1 + w2);
-  glm::vec3 b(w0 * inv, w1 * inv, w2 * inv);
-  if (t.remap != kNoRemap) {  // clipped piece: weights of the input triangle's vertices
-    const ClipRemap& r = chunks[t.chunk].remaps[t.remap];
-    b = b.x * r.bary[0] + b.y * r.bary[1] + b.z * r.bary[2];
-  }
-  return b;
-}
-
 namespace {
 
-struct PhongBatcher {
-  const ResolveInput& in;
-  Frame& frame;
-  ShadeBatch batch;
-  std::size_t pixel[kShadeBatch];
-  std::uint32_t material = 0;
-  int n = 0;
-
-  void add(std::size_t frame_index, std::uint32_t mat, const glm::vec3& p, glm::vec3 nrm) {
-    if (n == kShadeBatch || (n > 0 && mat != material)) flush();
-    material = mat;
-    batch.px[n] = p.x, batch.py[n] = p.y, batch.pz[n] = p.z;
-    batch.nx[n] = nrm.x, batch.ny[n] = nrm.y, batch.nz[n] = nrm.z;
-    pixel[n++] = frame_index;
-  }
-  void flush() {
-    if (n == 0) return;
-    const std::size_t mi = material < in.materials->size() ? material : 0;
-    in.shade(*in.env, (*in.materials)[mi], batch, n);
-    for (int k = 0; k < n; ++k) frame.color[pixel[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
-    n = 0;
-  }
+// The visible pixels of one batch, structure of arrays: barycentric weights
+// of the piece's vertices (for clipped pieces already mapped back to the
+// input triangle's vertices) and the offsets of those vertices' varyings.
+struct InterpBatch {
+  alignas(64) float b0[kShadeBatch], b1[kShadeBatch], b2[kShadeBatch];
+  alignas(64) std::int32_t o0[kShadeBatch], o1[kShadeBatch], o2[kShadeBatch];
 };
+
+// a = b0 a0 + b1 a1 + b2 a2 for attribute c of every pixel (the same float
+// operations, in the same order, as glm's b.x * a0 + b.y * a1 + b.z * a2).
+[[gnu::always_inline]] inline void interpolate_attr(const InterpBatch& ib, const float* var, int c, int n,
+                                                     float* __restrict out) {
+  const float* __restrict vc = var + c;
+  for (int j = 0; j < n; ++j) out[j] = ib.b0[j] * vc[ib.o0[j]] + ib.b1[j] * vc[ib.o1[j]] + ib.b2[j] * vc[ib.o2[j]];
+}
+
+template <bool Renormalize>
+[[gnu::always_inline]] inline void interp_phong_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  interpolate_attr(ib, var, 0, n, sb.px);
+  interpolate_attr(ib, var, 1, n, sb.py);
+  interpolate_attr(ib, var, 2, n, sb.pz);
+  interpolate_attr(ib, var, 3, n, sb.nx);
+  interpolate_attr(ib, var, 4, n, sb.ny);
+  interpolate_attr(ib, var, 5, n, sb.nz);
+  if constexpr (Renormalize) {
+    for (int j = 0; j < n; ++j) {
+      const vec3 nrm = safe_normalize(vec3(sb.nx[j], sb.ny[j], sb.nz[j]));
+      sb.nx[j] = nrm.x, sb.ny[j] = nrm.y, sb.nz[j] = nrm.z;
+    }
+  }
+}
+
+[[gnu::always_inline]] inline void interp_color_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  interpolate_attr(ib, var, 0, n, sb.r);
+  interpolate_attr(ib, var, 1, n, sb.g);
+  interpolate_attr(ib, var, 2, n, sb.b);
+}
+
+using InterpFn = void (*)(const InterpBatch&, const float*, int, ShadeBatch&);
+
+// Perspective-correct weight of vertex k: (E_k / w_k) / sum_j (E_j / w_j)
+// (Heckbert & Moreton 1991); the rasterizer stored the numerators.
+[[gnu::always_inline]] inline void bary_body(const TileBuffers& tile, const std::uint32_t* __restrict ti, int n,
+                                             InterpBatch& ib) {
+  const float* __restrict W0 = tile.w0.data();
+  const float* __restrict W1 = tile.w1.data();
+  const float* __restrict W2 = tile.w2.data();
+  for (int j = 0; j < n; ++j) {
+    const float w0 = W0[ti[j]], w1 = W1[ti[j]], w2 = W2[ti[j]];
+    const float inv = 1.0f / (w0 + w1 + w2);
+    ib.b0[j] = w0 * inv, ib.b1[j] = w1 * inv, ib.b2[j] = w2 * inv;
+  }
+}
+using BaryFn = void (*)(const TileBuffers&, const std::uint32_t*, int, InterpBatch&);
+void bary_baseline(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) { bary_body(tile, ti, n, ib); }
+#if SHADELAB_ISA_DISPATCH
+[[SHADELAB_TARGET_AVX2]] void bary_avx2(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) {
+  bary_body(tile, ti, n, ib);
+}
+[[SHADELAB_TARGET_AVX512]] void bary_avx512(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) {
+  bary_body(tile, ti, n, ib);
+}
+#endif
+BaryFn pick_bary() {
+#if SHADELAB_ISA_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return &bary_avx512;
+    case KernelIsa::avx2: return &bary_avx2;
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return &bary_baseline;
+}
+
+template <int Kind>  // 0 color, 1 phong, 2 phong renormalized
+[[gnu::always_inline]] inline void interp_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  if constexpr (Kind == 0) interp_color_body(ib, var, n, sb);
+  if constexpr (Kind == 1) interp_phong_body<false>(ib, var, n, sb);
+  if constexpr (Kind == 2) interp_phong_body<true>(ib, var, n, sb);
+}
+
+template <int Kind>
+void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  interp_body<Kind>(ib, var, n, sb);
+}
+#if SHADELAB_ISA_DISPATCH
+template <int Kind>
+[[SHADELAB_TARGET_AVX2]] void interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  interp_body<Kind>(ib, var, n, sb);
+}
+template <int Kind>
+[[SHADELAB_TARGET_AVX512]] void interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  interp_body<Kind>(ib, var, n, sb);
+}
+#endif
+
+template <int Kind>
+InterpFn pick_interp() {
+#if SHADELAB_ISA_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return &interp_avx512<Kind>;
+    case KernelIsa::avx2: return &interp_avx2<Kind>;
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return &interp_baseline<Kind>;
+}
 
 // The true normal of the input triangle, for pixels whose interpolated
 // normal cancels to zero (opposite vertex normals).
@@ -62,63 +124,154 @@ glm::vec3 face_normal(const ResolveInput& in, const TriSetup& t) {
   return safe_normalize(glm::cross(pos(idx.y) - pos(idx.x), pos(idx.z) - pos(idx.x)));
 }
 
-}  // namespace
+struct Resolver {
+  const ResolveInput& in;
+  const TileBuffers& tile;
+  Frame& frame;
+  const std::uint32_t* tidx;  // visible pixels, index in the tile
+  const std::uint32_t* fidx;  // and in the frame
+  std::size_t count;
+  BaryFn bary_;
 
-std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame) {
-  const float* var = in.vb->varyings.data();
-  const std::size_t stride = static_cast<std::size_t>(in.vb->stride);
-  const auto& vmat = in.mesh->vertex_material;
-  PhongBatcher phong{in, frame, {}, {}, 0, 0};
-  std::uint64_t visible = 0;
+  const TriSetup& piece(std::size_t tile_i) const {
+    const std::uint32_t id = tile.vis[tile_i];
+    return in.chunk_tris[piece_chunk(id)][piece_index(id)];
+  }
 
-  for (int ty = 0; ty < tile.h; ++ty) {
-    const int y = tile.y0 + ty;
-    for (int tx = 0; tx < tile.w; ++tx) {
-      const int x = tile.x0 + tx;
-      const std::size_t ti = static_cast<std::size_t>(ty) * static_cast<std::size_t>(tile.w) + static_cast<std::size_t>(tx);
-      const std::size_t fi = frame.index(x, y);
-      const TriSetup* t = tile.vis[ti];
-      frame.depth[fi] = tile.depth[ti];
-      frame.coverage[fi] = t ? 1 : 0;
-      if (!t) {
-        frame.color[fi] = in.background;
-        continue;
-      }
-      ++visible;
-      switch (in.shading) {
-        case Shading::mask: frame.color[fi] = glm::vec3(1.0f); break;
-        case Shading::flat: frame.color[fi] = in.flat_colors[t->tri]; break;
-        case Shading::gouraud: {
-          const glm::vec3 b = pixel_weights(*t, *in.chunks, x, y, in.perspective_correct);
-          const float* c0 = var + t->v[0] * stride;
-          const float* c1 = var + t->v[1] * stride;
-          const float* c2 = var + t->v[2] * stride;
-          frame.color[fi] = glm::vec3(b.x * c0[0] + b.y * c1[0] + b.z * c2[0], b.x * c0[1] + b.y * c1[1] + b.z * c2[1],
-                                      b.x * c0[2] + b.y * c1[2] + b.z * c2[2]);
-          break;
-        }
-        case Shading::phong: {
-          const glm::vec3 b = pixel_weights(*t, *in.chunks, x, y, in.perspective_correct);
-          const float* a0 = var + t->v[0] * stride;
-          const float* a1 = var + t->v[1] * stride;
-          const float* a2 = var + t->v[2] * stride;
-          float a[6];
-          for (int c = 0; c < 6; ++c) a[c] = b.x * a0[c] + b.y * a1[c] + b.z * a2[c];
-          glm::vec3 nrm(a[3], a[4], a[5]);
-          if (in.renormalize) {
-            nrm = safe_normalize(nrm);
-            if (nrm == glm::vec3(0.0f)) nrm = face_normal(in, *t);
-          }
-          // Material is a flat attribute of the provoking (first) vertex, as in OpenGL.
-          const std::uint32_t mat = vmat.empty() ? 0u : vmat[in.mesh->triangles[t->tri].x];
-          phong.add(fi, mat, glm::vec3(a[0], a[1], a[2]), nrm);
-          break;
-        }
+  // Fills ib for the visible pixels [first, first + n) (n <= kShadeBatch).
+  void weights(std::size_t first, int n, InterpBatch& ib, const TriSetup** pieces) const {
+    const std::int32_t stride = in.vb->stride;
+    const std::uint32_t* __restrict ti = tidx + first;
+    bool any_remap = false;
+    for (int j = 0; j < n; ++j) {
+      const TriSetup& t = piece(ti[j]);
+      pieces[j] = &t;
+      ib.o0[j] = static_cast<std::int32_t>(t.v[0]) * stride;
+      ib.o1[j] = static_cast<std::int32_t>(t.v[1]) * stride;
+      ib.o2[j] = static_cast<std::int32_t>(t.v[2]) * stride;
+      any_remap |= t.remap != kNoRemap;
+    }
+    bary_(tile, ti, n, ib);
+    if (any_remap) {
+      for (int j = 0; j < n; ++j) {
+        const TriSetup& t = *pieces[j];
+        if (t.remap == kNoRemap) continue;
+        // Clipped piece: weights of the input triangle's vertices.
+        const ClipRemap& r = (*in.chunks)[t.chunk].remaps[t.remap];
+        const glm::vec3 b = ib.b0[j] * r.bary[0] + ib.b1[j] * r.bary[1] + ib.b2[j] * r.bary[2];
+        ib.b0[j] = b.x, ib.b1[j] = b.y, ib.b2[j] = b.z;
       }
     }
   }
-  phong.flush();
-  return visible;
+
+  void flat_or_mask() const {
+    for (std::size_t j = 0; j < count; ++j) {
+      const glm::vec3 c = in.shading == Shading::mask ? glm::vec3(1.0f) : in.flat_colors[piece(tidx[j]).tri];
+      frame.color[fidx[j]] = c;
+    }
+  }
+
+  void gouraud() const {
+    const InterpFn interp = pick_interp<0>();
+    const float* var = in.vb->varyings.data();
+    InterpBatch ib;
+    ShadeBatch sb;
+    const TriSetup* pieces[kShadeBatch];
+    for (std::size_t first = 0; first < count; first += kShadeBatch) {
+      const int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
+      weights(first, n, ib, pieces);
+      interp(ib, var, n, sb);
+      for (int j = 0; j < n; ++j) frame.color[fidx[first + static_cast<std::size_t>(j)]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+    }
+  }
+
+  void phong() const {
+    const InterpFn interp = in.renormalize ? pick_interp<2>() : pick_interp<1>();
+    const float* var = in.vb->varyings.data();
+    const auto& vmat = in.mesh->vertex_material;
+    InterpBatch ib;
+    ShadeBatch sb;
+    const TriSetup* pieces[kShadeBatch];
+    std::size_t first = 0;
+    while (first < count) {
+      int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
+      // Material is a flat attribute of the provoking (first) vertex, as in
+      // OpenGL; a batch holds one material.
+      std::uint32_t mat = 0;
+      if (!vmat.empty() && in.materials->size() > 1) {
+        mat = vmat[piece(tidx[first]).v[0]];
+        for (int j = 1; j < n; ++j)
+          if (vmat[piece(tidx[first + static_cast<std::size_t>(j)]).v[0]] != mat) {
+            n = j;
+            break;
+          }
+      }
+      weights(first, n, ib, pieces);
+      interp(ib, var, n, sb);
+      if (in.renormalize) {
+        for (int j = 0; j < n; ++j)
+          if (sb.nx[j] == 0.0f && sb.ny[j] == 0.0f && sb.nz[j] == 0.0f) {
+            const glm::vec3 fn = face_normal(in, *pieces[j]);
+            sb.nx[j] = fn.x, sb.ny[j] = fn.y, sb.nz[j] = fn.z;
+          }
+      }
+      const std::size_t mi = mat < in.materials->size() ? mat : 0;
+      in.shade(*in.env, (*in.materials)[mi], sb, n);
+      for (int j = 0; j < n; ++j) frame.color[fidx[first + static_cast<std::size_t>(j)]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+      first += static_cast<std::size_t>(n);
+    }
+  }
+};
+
+}  // namespace
+
+static_assert(sizeof(glm::vec3) == 3 * sizeof(float) && std::is_standard_layout_v<glm::vec3>);
+
+std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame, ResolveScratch& scratch) {
+  // Pass 1: depth, coverage and background for every pixel; list the visible ones.
+  const std::size_t n = static_cast<std::size_t>(tile.w) * static_cast<std::size_t>(tile.h);
+  if (scratch.tile_index.size() < n) {
+    scratch.tile_index.resize(n);
+    scratch.frame_index.resize(n);
+  }
+  std::uint32_t* tidx = scratch.tile_index.data();
+  std::uint32_t* fidx = scratch.frame_index.data();
+  std::size_t count = 0;
+  const float bg[3] = {in.background.x, in.background.y, in.background.z};
+  const std::size_t w = static_cast<std::size_t>(tile.w);
+  for (int ty = 0; ty < tile.h; ++ty) {
+    const std::size_t row = static_cast<std::size_t>(ty) * w;
+    const std::size_t f0 = frame.index(tile.x0, tile.y0 + ty);
+    const std::uint32_t* __restrict vis = tile.vis.data() + row;
+    std::memcpy(frame.depth.data() + f0, tile.depth.data() + row, w * sizeof(float));
+    std::uint8_t* __restrict cov = frame.coverage.data() + f0;
+    float* __restrict col = &frame.color[f0].x;  // glm::vec3 is three packed floats
+    std::uint32_t any = 0;
+    for (std::size_t tx = 0; tx < w; ++tx) {
+      cov[tx] = vis[tx] != 0 ? 1 : 0;
+      any |= vis[tx];
+    }
+    for (std::size_t tx = 0; tx < w; ++tx) {
+      col[3 * tx] = bg[0];
+      col[3 * tx + 1] = bg[1];
+      col[3 * tx + 2] = bg[2];
+    }
+    if (any == 0) continue;
+    for (std::size_t tx = 0; tx < w; ++tx) {  // branch-free compaction
+      tidx[count] = static_cast<std::uint32_t>(row + tx);
+      fidx[count] = static_cast<std::uint32_t>(f0 + tx);
+      count += vis[tx] != 0 ? 1 : 0;
+    }
+  }
+  // Pass 2: the visible pixels only.
+  const Resolver r{in, tile, frame, tidx, fidx, count, pick_bary()};
+  switch (in.shading) {
+    case Shading::mask:
+    case Shading::flat: r.flat_or_mask(); break;
+    case Shading::gouraud: r.gouraud(); break;
+    case Shading::phong: r.phong(); break;
+  }
+  return count;
 }
 
 }  // namespace shadelab

@@ -5,6 +5,11 @@
 //   flat    the triangle's color (lit once at setup)
 //   gouraud the interpolated vertex colors
 //   phong   the illumination model on the interpolated, renormalized normal
+//
+// Two passes per tile: first depth, coverage and the background color for
+// every pixel (straight copies), collecting the visible pixels; then only the
+// visible ones, in batches of kShadeBatch: barycentrics, interpolation and
+// normalization in lanes (vectorized), then the illumination model.
 #pragma once
 #include <vector>
 
@@ -25,15 +30,16 @@ struct ResolveInput {
   const ShadeEnv* env;
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
+  const TriSetup* const* chunk_tris;  // chunk_tris[c] = (*chunks)[c].tris.data()
+};
+
+// Per-thread scratch of the resolve stage, reused across tiles and frames.
+struct ResolveScratch {
+  std::vector<std::uint32_t> tile_index;   // visible pixels: index in the tile
+  std::vector<std::uint32_t> frame_index;  // and in the frame
 };
 
 // Returns the number of visible pixels.
-std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame);
-
-// Barycentric weights of the piece's vertices v[0..2] at pixel (x, y),
-// perspective-correct unless `perspective_correct` is false; for clipped
-// pieces already mapped back to the input triangle's vertices.
-glm::vec3 pixel_weights(const TriSetup& t, const std::vector<SetupChunk>& chunks, int x, int y,
-                        bool perspective_correct);
+std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame, ResolveScratch& scratch);
 
 }  // namespace shadelab

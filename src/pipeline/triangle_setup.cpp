@@ -32,8 +32,16 @@ struct Emitter {
   std::uint16_t chunk;
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
-  // pixel center or is culled.
+  // pixel center or is culled. The cheap rejections come first: most
+  // triangles of a dense mesh fall between pixel centers.
   bool emit(ScreenVertex s[3], std::uint32_t verts[3], std::uint32_t tri, const glm::vec3* remap_rows) {
+    const std::int32_t xmin = std::min(std::min(s[0].x, s[1].x), s[2].x);
+    const std::int32_t xmax = std::max(std::max(s[0].x, s[1].x), s[2].x);
+    const std::int32_t ymin = std::min(std::min(s[0].y, s[1].y), s[2].y);
+    const std::int32_t ymax = std::max(std::max(s[0].y, s[1].y), s[2].y);
+    const int x0 = std::max(pixel_lo(xmin), 0), x1 = std::min(pixel_hi(xmax), in.viewport.width - 1);
+    const int y0 = std::max(pixel_lo(ymin), 0), y1 = std::min(pixel_hi(ymax), in.viewport.height - 1);
+    if (x0 > x1 || y0 > y1) return false;  // between pixel centers, or off screen
     std::int64_t area = area2(s[0], s[1], s[2]);
     if (area == 0) return false;
     // In window space (y down), a triangle that is counter-clockwise in NDC
@@ -47,42 +55,85 @@ struct Emitter {
       std::swap(rows[1], rows[2]);
       area = -area;
     }
-    const std::int32_t xmin = std::min({s[0].x, s[1].x, s[2].x}), xmax = std::max({s[0].x, s[1].x, s[2].x});
-    const std::int32_t ymin = std::min({s[0].y, s[1].y, s[2].y}), ymax = std::max({s[0].y, s[1].y, s[2].y});
-    const int x0 = std::max(pixel_lo(xmin), 0), x1 = std::min(pixel_hi(xmax), in.viewport.width - 1);
-    const int y0 = std::max(pixel_lo(ymin), 0), y1 = std::min(pixel_hi(ymax), in.viewport.height - 1);
-    if (x0 > x1 || y0 > y1) return false;  // between pixel centers, or off screen
 
-    TriSetup t;
+    std::uint8_t top_left = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      if (is_top_left(s[k2].x - s[k1].x, s[k2].y - s[k1].y)) top_left |= static_cast<std::uint8_t>(1u << k);
+    }
+    // Edge values at the center of pixel (x0, y0), fill-rule bias included
+    // (pixels exactly on an edge belong to it only if it is top-left:
+    // E >= 0 there, E > 0, i.e. E - 1 >= 0 on integers, elsewhere).
+    const std::int64_t px = std::int64_t{x0} * kSubpixel + kHalfPixel, py = std::int64_t{y0} * kSubpixel + kHalfPixel;
+    std::int64_t e64[3];
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      e64[k] = static_cast<std::int64_t>(s[k2].x - s[k1].x) * (py - s[k1].y) -
+               static_cast<std::int64_t>(s[k2].y - s[k1].y) * (px - s[k1].x) + (((top_left >> k) & 1u) ? 0 : -1);
+    }
+    // 32-bit rasterization is exact when every edge value met while stepping
+    // over the box fits: the box widened by kRasterLanes pixels to the right
+    // (whole lane groups) and one row down (the row step past its end).
+    // |E_k| <= |dx| |P.y - Y| + |dy| |P.x - X| <= ext (2 ext + (kRasterLanes + 1) 256)
+    // for a triangle of extent `ext`, which fits for ext <= 30000 (117 pixels);
+    // larger ones test the corners (E is linear, so corners bound it).
+    const std::int32_t ext = std::max(xmax - xmin, ymax - ymin);
+    std::uint8_t wide = 0;
+    if (ext > 30000) {
+      const std::int64_t cx[2] = {px, std::int64_t{x1 + kRasterLanes} * kSubpixel + kHalfPixel};
+      const std::int64_t cy[2] = {py, std::int64_t{y1 + 1} * kSubpixel + kHalfPixel};
+      for (int k = 0; k < 3 && !wide; ++k) {
+        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        for (int i = 0; i < 4; ++i) {
+          const std::int64_t e = static_cast<std::int64_t>(s[k2].x - s[k1].x) * (cy[i >> 1] - s[k1].y) -
+                                 static_cast<std::int64_t>(s[k2].y - s[k1].y) * (cx[i & 1] - s[k1].x);
+          if (e > INT32_MAX - 2 || e < INT32_MIN + 2) wide = 1;
+        }
+      }
+    }
+    // Tiny pieces (a box of at most 2x2 pixel centers, as in dense meshes):
+    // decide their coverage now with the rasterizer's exact rule; a piece
+    // covering no center is dropped (it would produce no fragment), the
+    // others keep the mask and skip the general raster loop.
+    std::uint8_t micro = 0;
+    if (!wide && x1 - x0 <= 1 && y1 - y0 <= 1) {
+      std::uint32_t e[3], sx[3], sy[3];
+      for (int k = 0; k < 3; ++k) {
+        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        e[k] = static_cast<std::uint32_t>(e64[k]);
+        sx[k] = static_cast<std::uint32_t>(s[k1].y - s[k2].y) * static_cast<std::uint32_t>(kSubpixel);
+        sy[k] = static_cast<std::uint32_t>(s[k2].x - s[k1].x) * static_cast<std::uint32_t>(kSubpixel);
+      }
+      const auto in = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        return static_cast<std::int32_t>(a | b | c) >= 0;
+      };
+      const bool c00 = in(e[0], e[1], e[2]);
+      const bool c10 = x1 > x0 && in(e[0] + sx[0], e[1] + sx[1], e[2] + sx[2]);
+      const bool c01 = y1 > y0 && in(e[0] + sy[0], e[1] + sy[1], e[2] + sy[2]);
+      const bool c11 = x1 > x0 && y1 > y0 &&
+                       in(e[0] + sx[0] + sy[0], e[1] + sx[1] + sy[1], e[2] + sx[2] + sy[2]);
+      micro = static_cast<std::uint8_t>((c00 ? 1 : 0) | (c10 ? 2 : 0) | (c01 ? 4 : 0) | (c11 ? 8 : 0));
+      if (micro == 0) return false;
+    }
+
+    TriSetup t;  // filled completely below, then appended once
     for (int k = 0; k < 3; ++k) {
       t.X[k] = s[k].x;
       t.Y[k] = s[k].y;
       t.q[k] = s[k].q;
       t.v[k] = verts[k];
+      t.e[k] = wide ? 0 : static_cast<std::int32_t>(e64[k]);
     }
     t.x0 = static_cast<std::uint16_t>(x0), t.x1 = static_cast<std::uint16_t>(x1);
     t.y0 = static_cast<std::uint16_t>(y0), t.y1 = static_cast<std::uint16_t>(y1);
-    t.top_left = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-      if (is_top_left(t.X[k2] - t.X[k1], t.Y[k2] - t.Y[k1])) t.top_left |= static_cast<std::uint8_t>(1u << k);
-    }
+    t.top_left = top_left;
+    t.wide = wide;
+    t.micro = micro;
     // Window depth is affine in screen space: z = z0 + (E_1 (z1-z0) + E_2 (z2-z0)) / area.
     const double inv_area = 1.0 / static_cast<double>(area);
     t.z0 = s[0].z;
     t.dz1 = static_cast<float>((static_cast<double>(s[1].z) - s[0].z) * inv_area);
     t.dz2 = static_cast<float>((static_cast<double>(s[2].z) - s[0].z) * inv_area);
-    // 32-bit rasterization is exact when every edge value met while stepping
-    // over the box (one step past its end included) fits; E is linear, so
-    // checking the corners suffices.
-    t.wide = 0;
-    const std::int64_t cx[2] = {std::int64_t{x0} * kSubpixel + kHalfPixel, std::int64_t{x1 + 1} * kSubpixel + kHalfPixel};
-    const std::int64_t cy[2] = {std::int64_t{y0} * kSubpixel + kHalfPixel, std::int64_t{y1 + 1} * kSubpixel + kHalfPixel};
-    for (int k = 0; k < 3 && !t.wide; ++k)
-      for (int i = 0; i < 4; ++i) {
-        const std::int64_t e = edge_value(t, k, cx[i & 1], cy[i >> 1]);
-        if (e > INT32_MAX - 2 || e < INT32_MIN + 2) t.wide = 1;
-      }
     t.tri = tri;
     t.chunk = chunk;
     if (remap_rows) {
@@ -145,35 +196,46 @@ bool misses_rect(const TriSetup& t, int px0, int py0, int px1, int py1) {
 
 void bin(const SetupInput& in, SetupChunk& out) {
   const TileGrid& g = in.grid;
-  out.offsets.assign(static_cast<std::size_t>(g.count()) + 1, 0);
+  const std::size_t tiles = static_cast<std::size_t>(g.count());
+  out.offsets.assign(tiles + 1, 0);
   out.tile_of_item.clear();
-  std::vector<std::uint32_t>& scratch = out.items;  // reused: (tile, piece) pairs first, then the rows
-  scratch.clear();
-  for (std::uint32_t i = 0; i < out.tris.size(); ++i) {
+  out.unsorted.clear();
+  std::uint32_t* counts = out.offsets.data() + 1;
+  // Tile of a pixel coordinate: a shift for power-of-two tiles.
+  const bool pow2 = (g.tile & (g.tile - 1)) == 0;
+  int shift = 0;
+  while ((1 << shift) < g.tile) ++shift;
+  const auto tile_of = [&](int p) { return pow2 ? p >> shift : p / g.tile; };
+  const std::uint32_t n = static_cast<std::uint32_t>(out.tris.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
     const TriSetup& t = out.tris[i];
-    const int tx0 = t.x0 / g.tile, tx1 = t.x1 / g.tile, ty0 = t.y0 / g.tile, ty1 = t.y1 / g.tile;
-    const bool single = tx0 == tx1 && ty0 == ty1;
+    const int tx0 = tile_of(t.x0), tx1 = tile_of(t.x1), ty0 = tile_of(t.y0), ty1 = tile_of(t.y1);
+    if (tx0 == tx1 && ty0 == ty1) {  // the common case: one tile
+      const std::uint32_t tile = static_cast<std::uint32_t>(ty0 * g.tiles_x + tx0);
+      out.tile_of_item.push_back(tile);
+      out.unsorted.push_back(i);
+      ++counts[tile];
+      continue;
+    }
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx) {
-        if (!single) {
-          const int px0 = std::max<int>(tx * g.tile, t.x0), px1 = std::min<int>(tx * g.tile + g.tile - 1, t.x1);
-          const int py0 = std::max<int>(ty * g.tile, t.y0), py1 = std::min<int>(ty * g.tile + g.tile - 1, t.y1);
-          if (misses_rect(t, px0, py0, px1, py1)) continue;
-        }
+        const int px0 = std::max<int>(tx * g.tile, t.x0), px1 = std::min<int>(tx * g.tile + g.tile - 1, t.x1);
+        const int py0 = std::max<int>(ty * g.tile, t.y0), py1 = std::min<int>(ty * g.tile + g.tile - 1, t.y1);
+        if (misses_rect(t, px0, py0, px1, py1)) continue;
         const std::uint32_t tile = static_cast<std::uint32_t>(ty * g.tiles_x + tx);
         out.tile_of_item.push_back(tile);
-        scratch.push_back(i);
-        ++out.offsets[tile + 1];
+        out.unsorted.push_back(i);
+        ++counts[tile];
       }
   }
-  for (std::size_t k = 1; k < out.offsets.size(); ++k) out.offsets[k] += out.offsets[k - 1];
+  for (std::size_t k = 1; k <= tiles; ++k) out.offsets[k] += out.offsets[k - 1];
   // Counting sort by tile; stable, so each tile keeps the input order (the
   // order the depth test needs for equal depths).
-  static thread_local std::vector<std::uint32_t> sorted, cursor;
-  sorted.resize(scratch.size());
+  out.items.resize(out.unsorted.size());
+  std::vector<std::uint32_t>& cursor = out.cursor;
   cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
-  for (std::size_t k = 0; k < scratch.size(); ++k) sorted[cursor[out.tile_of_item[k]]++] = scratch[k];
-  out.items.swap(sorted);
+  const std::size_t m = out.unsorted.size();
+  for (std::size_t k = 0; k < m; ++k) out.items[cursor[out.tile_of_item[k]]++] = out.unsorted[k];
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ namespace shadelab {
 struct TriSetup {
   std::int32_t X[3], Y[3];      // snapped window positions, 24.8 fixed point
   std::uint16_t x0, y0, x1, y1; // pixels whose centers may be covered, clamped to the image (inclusive)
+  std::int32_t e[3];            // narrow pieces: E_k at the center of pixel (x0, y0), fill-rule bias included
   float z0, dz1, dz2;           // window depth at P = z0 + E_1(P) dz1 + E_2(P) dz2
   float q[3];                   // 1/w at each vertex
   std::uint32_t v[3];           // mesh vertices whose varyings are interpolated
@@ -29,8 +30,17 @@ struct TriSetup {
   std::uint16_t chunk;          // chunk holding the remap
   std::uint8_t top_left;        // bit k set: edge k is a top or left edge (owns pixels exactly on it)
   std::uint8_t wide;            // 1: edge values may exceed 32 bits, rasterize with 64-bit integers
+  std::uint8_t micro;           // box of <= 2x2 centers: bit i + 2j set if center (x0+i, y0+j) is covered; 0 = general
 };
 
+// Pixels the rasterizer may evaluate past the right end of a piece's box in
+// one row (it tests whole groups of lanes); setup proves 32-bit edge values
+// exact over the box widened by this much.
+inline constexpr int kRasterLanes = 16;
+
+// Input triangles per setup chunk (the unit of parallel setup). Fixed, so the
+// chunking, and with it the image, does not depend on the thread count.
+inline constexpr std::uint32_t kChunkTriangles = 4096;
 inline constexpr std::uint32_t kNoRemap = 0xffffffffu;
 
 // For a clipped piece: row k = barycentrics of piece vertex k with respect to
@@ -47,14 +57,24 @@ struct TileGrid {
 
 // The output of setting up one contiguous range of input triangles. Bins are
 // stored as compressed rows: tile t's pieces are items[offsets[t] .. offsets[t+1]).
+// A piece is named across chunks by piece_id(chunk, index): at most
+// kChunkTriangles * 7 pieces per chunk (a triangle clipped to a 9-gon gives 7).
 struct SetupChunk {
   std::vector<TriSetup> tris;
   std::vector<ClipRemap> remaps;
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> items;
   std::vector<std::uint32_t> tile_of_item;  // scratch for binning
+  std::vector<std::uint32_t> unsorted;      // scratch for binning
+  std::vector<std::uint32_t> cursor;        // scratch for binning
   std::uint64_t clipped = 0;
 };
+
+// Ids stored in the tile's visibility buffer: 0 = nothing, else chunk and
+// index of the piece (pieces per chunk < 65536, chunks < 65535).
+inline std::uint32_t piece_id(std::uint32_t chunk, std::uint32_t index) { return ((chunk << 16) | index) + 1u; }
+inline std::uint32_t piece_chunk(std::uint32_t id) { return (id - 1u) >> 16; }
+inline std::uint32_t piece_index(std::uint32_t id) { return (id - 1u) & 0xffffu; }
 
 struct SetupInput {
   const Mesh* mesh;

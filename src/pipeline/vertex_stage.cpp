@@ -74,6 +74,64 @@ void light_vertices(const VertexStageInput& in, VertexBuffers& out, std::size_t 
 
 }  // namespace
 
+namespace {
+
+// Transforms vertices [begin, end): clip position, outcode, window position
+// and the flat/phong varyings. Compiled for each instruction set (below):
+// the same IEEE operations, so the same bits, in every variant.
+[[gnu::always_inline]] inline void transform_body(const VertexStageInput& in, VertexBuffers& out, std::size_t begin,
+                                                  std::size_t end, const glm::mat4& mvp,
+                                                  const glm::mat3& normal_matrix) {
+  const Mesh& mesh = *in.mesh;
+  const std::size_t stride = static_cast<std::size_t>(out.stride);
+  for (std::size_t i = begin; i < end; ++i) {
+    const glm::vec4 c = mvp * glm::vec4(mesh.positions[i], 1.0f);
+    out.clip[i] = c;
+    const std::uint8_t code = compute_outcode(c, in.viewport);
+    out.outcode[i] = code;
+    if ((code & (kClipBits | kInvalid)) == 0) out.screen[i] = to_screen(c, in.viewport);
+    if (in.shading == Shading::flat || in.shading == Shading::phong) {
+      const glm::vec3 p = glm::vec3(in.model * glm::vec4(mesh.positions[i], 1.0f));
+      float* v = &out.varyings[i * stride];
+      v[0] = p.x, v[1] = p.y, v[2] = p.z;
+      if (in.shading == Shading::phong) {
+        const glm::vec3 nrm = safe_normalize(normal_matrix * mesh.normals[i]);
+        v[3] = nrm.x, v[4] = nrm.y, v[5] = nrm.z;
+      }
+    }
+  }
+}
+
+using TransformFn = void (*)(const VertexStageInput&, VertexBuffers&, std::size_t, std::size_t, const glm::mat4&,
+                             const glm::mat3&);
+void transform_baseline(const VertexStageInput& in, VertexBuffers& out, std::size_t b, std::size_t e,
+                        const glm::mat4& mvp, const glm::mat3& nm) {
+  transform_body(in, out, b, e, mvp, nm);
+}
+#if SHADELAB_ISA_DISPATCH
+[[SHADELAB_TARGET_AVX2]] void transform_avx2(const VertexStageInput& in, VertexBuffers& out, std::size_t b,
+                                             std::size_t e, const glm::mat4& mvp, const glm::mat3& nm) {
+  transform_body(in, out, b, e, mvp, nm);
+}
+[[SHADELAB_TARGET_AVX512]] void transform_avx512(const VertexStageInput& in, VertexBuffers& out, std::size_t b,
+                                                 std::size_t e, const glm::mat4& mvp, const glm::mat3& nm) {
+  transform_body(in, out, b, e, mvp, nm);
+}
+#endif
+
+TransformFn pick_transform() {
+#if SHADELAB_ISA_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return &transform_avx512;
+    case KernelIsa::avx2: return &transform_avx2;
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return &transform_baseline;
+}
+
+}  // namespace
+
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   const Mesh& mesh = *in.mesh;
   const std::size_t n = mesh.positions.size();
@@ -88,27 +146,16 @@ void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(in.model)));
   const std::int64_t count = static_cast<std::int64_t>(n);
   constexpr std::int64_t kBlock = 4096;
+  const TransformFn transform = pick_transform();
 
-#pragma omp parallel for schedule(static)
+  // Dynamic: on a shared machine a thread that is not running does not hold
+  // back half of the blocks (every vertex is independent, so the result is
+  // the same for any schedule).
+#pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t block = 0; block < (count + kBlock - 1) / kBlock; ++block) {
     const std::size_t begin = static_cast<std::size_t>(block * kBlock);
     const std::size_t end = std::min(n, begin + static_cast<std::size_t>(kBlock));
-    for (std::size_t i = begin; i < end; ++i) {
-      const glm::vec4 c = mvp * glm::vec4(mesh.positions[i], 1.0f);
-      out.clip[i] = c;
-      const std::uint8_t code = compute_outcode(c, in.viewport);
-      out.outcode[i] = code;
-      if ((code & (kClipBits | kInvalid)) == 0) out.screen[i] = to_screen(c, in.viewport);
-      if (in.shading == Shading::flat || in.shading == Shading::phong) {
-        const glm::vec3 p = glm::vec3(in.model * glm::vec4(mesh.positions[i], 1.0f));
-        float* v = &out.varyings[i * static_cast<std::size_t>(out.stride)];
-        v[0] = p.x, v[1] = p.y, v[2] = p.z;
-        if (in.shading == Shading::phong) {
-          const glm::vec3 nrm = safe_normalize(normal_matrix * mesh.normals[i]);
-          v[3] = nrm.x, v[4] = nrm.y, v[5] = nrm.z;
-        }
-      }
-    }
+    transform(in, out, begin, end, mvp, normal_matrix);
     if (in.shading == Shading::gouraud) light_vertices(in, out, begin, end, normal_matrix);
   }
 }

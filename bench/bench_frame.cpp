@@ -1,0 +1,70 @@
+// One configuration of the issue-5 scene, rendered `frames` times after a
+// warm-up: the driver for profilers. Under callgrind only the measured
+// frames are counted:
+//   valgrind --tool=callgrind --instr-atstart=no bench_frame --segments 224 --mode phong --threads 1
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
+
+#include "bench_scene.h"
+#include "pipeline/build_info.h"
+#include "shadelab/render.h"
+
+using namespace shadelab;
+
+int main(int argc, char** argv) {
+  int segments = 224, frames = 1, warmup = 1, threads = 1, w = 1920, h = 1080, tile = 64;
+  Shading mode = Shading::phong;
+  bool cull = false;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&] { return i + 1 < argc ? argv[++i] : (std::fprintf(stderr, "missing value\n"), std::exit(2), nullptr); };
+    if (!std::strcmp(argv[i], "--segments")) segments = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--warmup")) warmup = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--tile")) tile = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--cull")) cull = true;
+    else if (!std::strcmp(argv[i], "--size")) {
+      if (std::sscanf(next(), "%dx%d", &w, &h) != 2) return 2;
+    } else if (!std::strcmp(argv[i], "--mode")) {
+      if (!parse_shading(next(), mode)) return 2;
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_frame [--segments N] [--mode M] [--threads N] [--frames N] [--warmup N] [--size WxH] "
+                   "[--tile N] [--cull]\n");
+      return 2;
+    }
+  }
+  const Scene scene = bench::issue5_scene(segments, segments);
+  RenderSettings rs;
+  rs.width = w, rs.height = h, rs.shading = mode, rs.threads = threads, rs.tile_size = tile, rs.cull_back_faces = cull;
+  Renderer r(rs);
+  for (int i = 0; i < warmup; ++i) r.render(scene);
+  std::vector<double> ms;
+  CALLGRIND_START_INSTRUMENTATION;
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.render(scene);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  CALLGRIND_STOP_INSTRUMENTATION;
+  std::sort(ms.begin(), ms.end());
+  const RenderStats& s = r.stats();
+  std::printf("%s %d tris %dx%d threads %d  median %.3f ms  min %.3f  max %.3f  (vertex %.2f setup %.2f raster %.2f shade %.2f)"
+              "  setup-tris %llu fragments %llu shaded %llu  [%s]\n",
+              shading_name(mode), static_cast<int>(s.triangles_in), w, h, s.threads, ms[ms.size() / 2], ms.front(),
+              ms.back(), s.ms_vertex, s.ms_setup, s.ms_raster, s.ms_shade,
+              static_cast<unsigned long long>(s.triangles_setup), static_cast<unsigned long long>(s.fragments),
+              static_cast<unsigned long long>(s.pixels_shaded), build_info::isa_summary().c_str());
+  return 0;
+}

@@ -1,0 +1,249 @@
+// The benchmark table of issue 5: the UV-sphere scene at 1920x1080, 100k and
+// 1M triangles, Gouraud and Phong, 1 and 2 threads; then how the frame time
+// grows with the triangle count and with the resolution.
+//
+//   bench_table [--frames N] [--warmup N] [--no-scaling] [--only-table]
+//
+// Each group of cases runs in a child process (fork), so the peak resident
+// memory reported for it is that of generating its mesh and rendering it,
+// measured by the kernel (wait4 ru_maxrss), not an estimate.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bench_scene.h"
+#include "pipeline/build_info.h"
+#include "shadelab/render.h"
+
+using namespace shadelab;
+
+namespace {
+
+#ifndef SHADELAB_BUILD_TYPE
+#define SHADELAB_BUILD_TYPE "unknown"
+#endif
+
+struct Config {
+  int segments;
+  int width, height;
+  Shading shading;
+  int threads;
+};
+
+struct Result {
+  double med = 0, min = 0, max = 0;
+  double cpu = 0;  // median process CPU time per frame (all threads), ms
+  double vertex = 0, setup = 0, raster = 0, shade = 0;  // medians of the per-stage times
+  std::uint64_t triangles = 0, shaded = 0;
+};
+
+int g_frames = 30, g_warmup = 5;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// CPU time of the whole process (every thread), ms: unlike wall time it does
+// not grow while the machine's other load keeps our threads waiting.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+Result measure(const Scene& scene, const Config& c) {
+  RenderSettings rs;
+  rs.width = c.width, rs.height = c.height, rs.shading = c.shading, rs.threads = c.threads;
+  Renderer r(rs);
+  for (int i = 0; i < g_warmup; ++i) r.render(scene);
+  std::vector<double> total, cpu, vert, setup, raster, shade;
+  for (int i = 0; i < g_frames; ++i) {
+    const double c0 = cpu_ms();
+    const auto t0 = std::chrono::steady_clock::now();
+    r.render(scene);
+    total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(cpu_ms() - c0);
+    const RenderStats& s = r.stats();
+    vert.push_back(s.ms_vertex), setup.push_back(s.ms_setup), raster.push_back(s.ms_raster), shade.push_back(s.ms_shade);
+  }
+  Result out;
+  out.med = median(total);
+  out.cpu = median(cpu);
+  out.min = *std::min_element(total.begin(), total.end());
+  out.max = *std::max_element(total.begin(), total.end());
+  out.vertex = median(vert), out.setup = median(setup), out.raster = median(raster), out.shade = median(shade);
+  out.triangles = r.stats().triangles_in;
+  out.shaded = r.stats().pixels_shaded;
+  return out;
+}
+
+// Renders every config of one group (same mesh) in a child process; returns
+// the results and the child's peak RSS in MiB.
+std::vector<Result> run_group(int segments, const std::vector<Config>& configs, double& peak_mib) {
+  int fds[2];
+  if (pipe(fds) != 0) std::abort();
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    const Scene scene = bench::issue5_scene(segments, segments);
+    for (const Config& c : configs) {
+      const Result r = measure(scene, c);
+      if (write(fds[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) _exit(1);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::vector<Result> out(configs.size());
+  std::size_t got = 0;
+  char* dst = reinterpret_cast<char*>(out.data());
+  const std::size_t want = out.size() * sizeof(Result);
+  while (got < want) {
+    const ssize_t n = read(fds[0], dst + got, want - got);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fds[0]);
+  int status = 0;
+  struct rusage ru {};
+  wait4(pid, &status, 0, &ru);
+  if (got != want || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "benchmark child failed\n");
+    std::exit(1);
+  }
+  peak_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: KiB
+  return out;
+}
+
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+double load1() {
+  double l[3] = {0, 0, 0};
+  return getloadavg(l, 3) > 0 ? l[0] : -1;
+}
+
+void print_header() {
+  std::printf("shadelab bench_table\n");
+  std::printf("  machine : %s, %ld hardware threads, load average %.2f at start\n", cpu_model().c_str(),
+              sysconf(_SC_NPROCESSORS_ONLN), load1());
+  std::printf("  build   : %s, compiler %s, flags -ffp-contract=off (no fast-math)\n", SHADELAB_BUILD_TYPE, __VERSION__);
+  std::printf("  ISA     : %s\n", build_info::isa_summary().c_str());
+  std::printf("  frames  : median/min/max of %d frames after %d warm-up frames, Renderer::render() wall time\n\n",
+              g_frames, g_warmup);
+}
+
+void table() {
+  std::printf("== issue 5 table: UV sphere at 1920x1080 ==\n");
+  std::printf("%-10s %-8s %3s %9s %9s %9s %9s  %7s %7s %7s %7s  %8s %9s\n", "triangles", "mode", "thr", "median", "min",
+              "max", "cpu", "vertex", "setup", "raster", "shade", "speedup", "peak RSS");
+  for (int seg : {224, 708}) {
+    std::vector<Config> configs;
+    for (Shading mode : {Shading::gouraud, Shading::phong})
+      for (int t : {1, 2}) configs.push_back({seg, 1920, 1080, mode, t});
+    double peak = 0;
+    const std::vector<Result> res = run_group(seg, configs, peak);
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+      const Config& c = configs[i];
+      const Result& r = res[i];
+      char speedup[32] = "";
+      if (c.threads == 2) std::snprintf(speedup, sizeof speedup, "%.2fx", res[i - 1].med / r.med);
+      std::printf("%-10llu %-8s %3d %7.2fms %7.2fms %7.2fms %7.2fms  %7.2f %7.2f %7.2f %7.2f  %8s %7.0fMB\n",
+                  static_cast<unsigned long long>(r.triangles), shading_name(c.shading), c.threads, r.med, r.min,
+                  r.max, r.cpu, r.vertex, r.setup, r.raster, r.shade, speedup, peak);
+    }
+  }
+  std::printf("(cpu: median CPU time per frame summed over threads; per-stage columns: medians in ms of wall time,\n"
+              " raster/shade split the tile phase by busy time)\n");
+  std::printf("(peak RSS: whole child process that generated the mesh and rendered these rows)\n\n");
+}
+
+void chart_row(const char* label, double ms, double max_ms) {
+  const int width = max_ms > 0 ? static_cast<int>(50.0 * ms / max_ms + 0.5) : 0;
+  std::printf("  %-12s %8.2f ms |%s\n", label, ms, std::string(static_cast<std::size_t>(width), '#').c_str());
+}
+
+void scaling() {
+  std::printf("== time vs triangle count: 1920x1080, 2 threads ==\n");
+  std::printf("%-10s %-8s %9s %9s %9s %11s %12s\n", "triangles", "mode", "median", "min", "max", "ns/triangle",
+              "shaded px");
+  const int segs[] = {23, 40, 71, 126, 224, 398, 708};  // 2 s (s-1) triangles: 1k .. 1M
+  std::vector<std::pair<std::string, double>> chart;
+  for (int seg : segs) {
+    std::vector<Config> configs = {{seg, 1920, 1080, Shading::gouraud, 2}, {seg, 1920, 1080, Shading::phong, 2}};
+    double peak = 0;
+    const auto res = run_group(seg, configs, peak);
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+      const Result& r = res[i];
+      std::printf("%-10llu %-8s %7.2fms %7.2fms %7.2fms %11.1f %12llu\n", static_cast<unsigned long long>(r.triangles),
+                  shading_name(configs[i].shading), r.med, r.min, r.max, 1e6 * r.med / static_cast<double>(r.triangles),
+                  static_cast<unsigned long long>(r.shaded));
+      if (configs[i].shading == Shading::phong) chart.emplace_back(std::to_string(r.triangles) + " tri", r.med);
+    }
+  }
+  double mx = 0;
+  for (auto& c : chart) mx = std::max(mx, c.second);
+  std::printf("phong, median:\n");
+  for (auto& c : chart) chart_row(c.first.c_str(), c.second, mx);
+  std::printf("\n");
+
+  std::printf("== time vs resolution: 99,904 triangles, phong, 2 threads ==\n");
+  std::printf("%-11s %10s %9s %9s %9s %11s %12s\n", "size", "pixels", "median", "min", "max", "ns/pixel", "shaded px");
+  const int sizes[][2] = {{256, 256}, {512, 512}, {1024, 768}, {1920, 1080}, {2560, 1440}, {3840, 2160}};
+  std::vector<Config> configs;
+  for (auto& s : sizes) configs.push_back({224, s[0], s[1], Shading::phong, 2});
+  double peak = 0;
+  const auto res = run_group(224, configs, peak);
+  chart.clear();
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const Result& r = res[i];
+    const double px = static_cast<double>(configs[i].width) * configs[i].height;
+    const std::string label = std::to_string(configs[i].width) + "x" + std::to_string(configs[i].height);
+    std::printf("%-11s %10.0f %7.2fms %7.2fms %7.2fms %11.2f %12llu\n", label.c_str(), px, r.med, r.min, r.max,
+                1e6 * r.med / px, static_cast<unsigned long long>(r.shaded));
+    chart.emplace_back(label, r.med);
+  }
+  mx = 0;
+  for (auto& c : chart) mx = std::max(mx, c.second);
+  std::printf("phong, median:\n");
+  for (auto& c : chart) chart_row(c.first.c_str(), c.second, mx);
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool do_scaling = true, do_table = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) g_frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--warmup") && i + 1 < argc) g_warmup = std::max(0, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--no-scaling")) do_scaling = false;
+    else if (!std::strcmp(argv[i], "--only-scaling")) do_table = false;
+    else {
+      std::fprintf(stderr, "usage: bench_table [--frames N] [--warmup N] [--no-scaling] [--only-scaling]\n");
+      return 2;
+    }
+  }
+  print_header();
+  if (do_table) table();
+  if (do_scaling) scaling();
+  std::printf("load average at end: %.2f\n", load1());
+  return 0;
+}

@@ -1,6 +1,237 @@
-// placeholder: being written
+// `shadelab bench`: the speed/accuracy sweep -> DIR/results.csv,
+// DIR/results.json and the charts. The sweep itself is the library's
+// (src/compare/bench_sweep.cpp); this file parses flags and reports progress.
+#include <unistd.h>
+
+#include <cctype>
+#include <cmath>
+#include <optional>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
+
 #include "cli/cli_common.h"
+#include "core/strict_parse.h"
+#include "shadelab/bench.h"
+#include "shadelab/error.h"
+#include "shadelab/illumination.h"
+#include "shadelab/scene_file.h"
+
 namespace shadelab::cli {
-void add_bench_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+struct Args {
+  std::string preset, out, chart, shapes, levels, modes, sizes, rigs, lighting;
+  std::vector<std::string> models;
+  bool quick = false, quiet = false;
+  int threads = 0;
+  std::optional<int> frames, warmup;
+  double target_rmse = 0.001;
+  std::optional<double> highlight_threshold;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == ',') out.push_back(cur), cur.clear();
+    else cur += c;
+  }
+  out.push_back(cur);
+  for (const std::string& x : out)
+    if (x.empty()) throw UsageError("empty item in the list '" + s + "'");
+  return out;
+}
+
+// Shape specs contain commas themselves ("torus:0,0,0,1,0.35"): split on
+// commas that start a new shape name instead.
+std::vector<std::string> split_shapes(const std::string& s) {
+  std::vector<std::string> out;
+  for (const std::string& item : split(s)) {
+    const bool starts_name = !item.empty() && std::isalpha(static_cast<unsigned char>(item[0]));
+    if (starts_name || out.empty()) out.push_back(item);
+    else out.back() += "," + item;
+  }
+  return out;
+}
+
+// The exact command line, for the JSON (reproducible from one command).
+std::string command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string cmd;
+  std::size_t start = 0;
+  bool first = true;
+  while (start < raw.size()) {
+    std::size_t end = raw.find('\0', start);
+    if (end == std::string::npos) end = raw.size();
+    std::string arg = raw.substr(start, end - start);
+    if (first) arg = "shadelab";
+    const bool plain = !arg.empty() && arg.find_first_of(" \t\"'\\$`*?;&|<>()") == std::string::npos;
+    cmd += (first ? "" : " ") + (plain ? arg : "'" + arg + "'");
+    first = false;
+    start = end + 1;
+  }
+  return cmd.empty() ? "shadelab bench" : cmd;
+}
+
+int run(const Args& a) {
+  if (a.quick && !a.preset.empty() && a.preset != "quick")
+    throw UsageError("--quick is --preset quick; it cannot be combined with --preset " + a.preset);
+  BenchConfig c = bench_preset(a.quick ? "quick" : a.preset.empty() ? "default" : a.preset);
+  std::vector<int> levels;
+  if (!a.levels.empty()) {
+    for (float v : parse_float_list(a.levels, "--levels")) {
+      if (v < 3 || v > 4096 || v != std::floor(v)) throw UsageError("--levels: each level is an integer in [3, 4096]");
+      levels.push_back(static_cast<int>(v));
+    }
+  }
+  if (!a.shapes.empty()) {
+    c.shapes.clear();
+    if (a.shapes != "none") {
+      const std::vector<int> lv = levels.empty() ? bench_preset(c.preset).shapes.front().levels : levels;
+      for (const std::string& s : split_shapes(a.shapes)) c.shapes.push_back(bench_shape(s, lv));
+    }
+  } else if (!levels.empty()) {
+    for (BenchShape& s : c.shapes) s.levels = levels;
+  }
+  for (const std::string& m : a.models) {
+    if (!std::filesystem::exists(m)) throw InputError(m, 0, "no such file");
+    BenchShape b;
+    b.analytic = false;
+    b.spec = m;
+    b.name = std::filesystem::path(m).filename().string();
+    c.shapes.push_back(b);
+  }
+  if (!a.modes.empty()) {
+    c.modes.clear();
+    for (const std::string& m : split(a.modes)) {
+      Shading s;
+      if (!parse_shading(m, s) || s == Shading::mask) throw UsageError("--modes: unknown mode '" + m + "' (flat, gouraud, phong)");
+      c.modes.push_back(s);
+    }
+  }
+  if (!a.sizes.empty()) {
+    c.sizes.clear();
+    for (const std::string& s : split(a.sizes)) c.sizes.push_back(parse_size(s));
+  }
+  if (!a.rigs.empty()) {
+    c.rigs.clear();
+    for (const std::string& r : split(a.rigs)) {
+      (void)bench_rig(r);
+      c.rigs.push_back(r);
+    }
+  }
+  if (!a.lighting.empty()) {
+    if (!has_illumination_model(a.lighting)) throw UsageError("unknown --lighting '" + a.lighting + "'");
+    c.lighting = a.lighting;
+  }
+  if (a.frames) c.frames = *a.frames;
+  if (a.warmup) c.warmup = *a.warmup;
+  if (a.highlight_threshold) c.highlight_threshold = *a.highlight_threshold;
+  c.threads = a.threads;
+  if (a.threads < 0 || a.threads > 1024) throw UsageError("--threads must be in [0, 1024] (0 = all)");
+  if (!(c.highlight_threshold >= 0 && c.highlight_threshold < 1))
+    throw UsageError("--highlight-threshold must be in [0, 1)");
+  if (!(a.target_rmse > 0) || !std::isfinite(a.target_rmse)) throw UsageError("--target-rmse must be > 0");
+  if (!a.chart.empty()) {
+    const std::string ext = std::filesystem::path(a.chart).extension().string();
+    if (ext != ".svg" && ext != ".png") throw UsageError("--chart: the extension must be .svg or .png, got '" + a.chart + "'");
+  }
+
+  const MachineInfo machine = machine_info();
+  const bool tty = isatty(STDERR_FILENO);
+  const std::size_t total = bench_point_count(c);
+  if (!a.quiet)
+    std::cerr << "shadelab bench: " << total << " points (" << c.warmup << " warm-up + " << c.frames << " timed frames each), preset "
+              << c.preset << "\n";
+  auto progress = [&](const BenchProgress& p) {
+    if (a.quiet) return;
+    const BenchRow& r = *p.row;
+    char line[256];
+    std::snprintf(line, sizeof line, "[%3zu/%zu] %s L%d %s %dx%d %s: %zu tris, %.3g ms", p.done, p.total, r.shape.c_str(), r.level,
+                  shading_name(r.mode), r.width, r.height, r.rig.c_str(), static_cast<std::size_t>(r.triangles), r.ms_median);
+    std::string s = line;
+    if (std::isfinite(r.rmse)) s += ", RMSE " + std::to_string(r.rmse).substr(0, 8);
+    if (tty) std::cerr << "\r\033[K" << s << (p.done == p.total ? "\n" : "") << std::flush;
+    else std::cerr << s << "\n";
+  };
+  const std::vector<BenchRow> rows = run_bench(c, progress);
+  const std::string cmd = command_line();
+  const std::vector<std::string> files = write_bench_outputs(a.out, c, rows, machine, a.target_rmse, cmd);
+
+  if (!a.chart.empty()) {
+    const BenchShape* first = nullptr;
+    for (const BenchShape& s : c.shapes)
+      if (s.analytic && !first) first = &s;
+    if (first) {
+      MachineInfo m = machine;
+      m.threads = rows.front().threads;
+      write_chart(a.chart, bench_chart(BenchChartKind::error_vs_time, rows, first->name, c.sizes.front(), c.rigs.front(), a.target_rmse, m));
+      const std::filesystem::path p(a.chart);
+      const std::string second = (p.parent_path() / (p.stem().string() + "_triangles" + p.extension().string())).string();
+      write_chart(second, bench_chart(BenchChartKind::error_vs_triangles, rows, first->name, c.sizes.front(), c.rigs.front(), a.target_rmse, m));
+    } else {
+      warn("--chart: no analytic shape in the sweep, so there is no error to chart");
+    }
+  }
+
+  // Summary on stdout: where Gouraud meets Phong.
+  for (const EqualError& e : equal_error(rows, {a.target_rmse})) {
+    const EqualErrorMode* p = e.find(Shading::phong);
+    const EqualErrorMode* g = e.find(Shading::gouraud);
+    std::printf("%s %dx%d %s, RMSE %.3g:", e.shape.c_str(), e.width, e.height, e.rig.c_str(), e.target_rmse);
+    for (const EqualErrorMode& x : e.modes) {
+      if (x.reached) std::printf("  %s %s%.0f triangles (level %.0f) %.3g ms", shading_name(x.mode), x.at_coarsest ? "<=" : "", x.triangles, x.level, x.ms);
+      else std::printf("  %s not reached (best %.3g)", shading_name(x.mode), x.best_rmse);
+    }
+    if (p && g && p->reached && g->reached && !p->at_coarsest)
+      std::printf("  => Gouraud needs %.3gx the triangles, %.3gx the time", g->triangles / p->triangles, g->ms / p->ms);
+    std::printf("\n");
+  }
+  std::printf("wrote %s/results.csv, results.json and %zu charts\n", a.out.c_str(), files.size() - 2);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("bench", "Speed against accuracy: time and error of every mode over a grid of shapes, "
+                                              "tessellations, sizes and light rigs -> CSV, JSON, charts");
+  std::string presets;
+  for (const auto& p : bench_preset_names()) presets += (presets.empty() ? "" : " | ") + p;
+  std::string rigs;
+  for (const auto& r : bench_rig_names()) rigs += (rigs.empty() ? "" : ",") + r;
+  cmd->footer(std::string("Writes DIR/results.csv, DIR/results.json, DIR/error_vs_time.svg|png, error_vs_triangles, time_vs_triangles,\n"
+                          "highlight_error_vs_triangles (and DIR/charts/ for every other shape, size and rig). Error is against the\n"
+                          "ray-cast analytic shape (OBJ models: time only). Progress goes to stderr (one line per point, or one\n"
+                          "updating line on a terminal). Presets: quick (sphere+torus, levels 8..512, 320x240, ~10 s), default\n"
+                          "(levels 8..1024, 400x300+800x600, rigs reference+three), full (+1920x1080, +area rig), docs.\n") +
+              kExitCodesHelp);
+  cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
+  cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
+  cmd->add_option("-o,--out", a->out, "output directory")->required();
+  cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");
+  cmd->add_option("--model", a->models, "also time an OBJ model (repeatable; no analytic truth, so no error)");
+  cmd->add_option("--shapes", a->shapes, "analytic shapes: sphere,torus or specs like sphere:0,0,0,1 ('none': models only)");
+  cmd->add_option("--levels", a->levels, "tessellation levels, e.g. 8,16,32 (sphere: L x L/2, about L^2 triangles)");
+  cmd->add_option("--modes", a->modes, "shading modes (default flat,gouraud,phong)");
+  cmd->add_option("--sizes,--size", a->sizes, "image sizes WxH,WxH");
+  cmd->add_option("--rigs", a->rigs, "light rigs: " + rigs);
+  cmd->add_option("--lighting", a->lighting, "illumination model (default blinn-phong)");
+  cmd->add_option("--frames", a->frames, "timed frames per point (median, min, max)");
+  cmd->add_option("--warmup", a->warmup, "untimed frames before them");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  cmd->add_option("--target-rmse", a->target_rmse, "the equal-error level the charts and summary use")->capture_default_str();
+  cmd->add_option("--highlight-threshold", a->highlight_threshold,
+                  "highlight region: truth's specular-only value above this (default 0.1)");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+}
+
 }  // namespace shadelab::cli

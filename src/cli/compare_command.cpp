@@ -1,6 +1,373 @@
-// placeholder: being written
+// `shadelab compare`: the same scene in several modes (and tessellations,
+// models, or the lecture's build-up of terms), as one labelled contact sheet,
+// with error heatmaps against the analytic reference when there is one.
+// Scene flags mean what they mean for `shadelab render` (same parsers, same
+// resolve_scene); only the default size is smaller (panels).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
+
 #include "cli/cli_common.h"
+#include "core/strict_parse.h"
+#include "shadelab/analytic.h"
+#include "shadelab/contact_sheet.h"
+#include "shadelab/convergence.h"
+#include "shadelab/diff.h"
+#include "shadelab/error.h"
+#include "shadelab/illumination.h"
+#include "shadelab/render.h"
+#include "shadelab/scene_file.h"
+
 namespace shadelab::cli {
-void add_compare_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+struct Args {
+  std::vector<std::string> models;
+  std::string output, scene_file, shape, modes = "flat,gouraud,phong", levels, title;
+  std::string lighting, size, eye, target, up, ia, ka, kd, ks, background;
+  std::optional<float> fov, near, far, shininess;
+  std::optional<double> heatmap_scale;
+  std::vector<std::string> lights;
+  int threads = 0, ssaa = 1;
+  bool terms_sequence = false, cull = false, no_heatmaps = false;
+};
+
+const char* mode_title(Shading m) {
+  switch (m) {
+    case Shading::flat: return "flat";
+    case Shading::gouraud: return "Gouraud";
+    case Shading::phong: return "Phong";
+    case Shading::mask: return "mask";
+  }
+  return "?";
+}
+
+SceneSpec spec_from_flags(const Args& a) {
+  SceneSpec s;
+  if (!a.eye.empty()) s.eye = parse_vec3(a.eye, "--eye");
+  if (!a.target.empty()) s.target = parse_vec3(a.target, "--target");
+  if (!a.up.empty()) s.up = parse_vec3(a.up, "--up");
+  s.fov_y_deg = a.fov;
+  s.near = a.near;
+  s.far = a.far;
+  if (!a.lights.empty()) {
+    std::vector<Light> lights;
+    for (const auto& l : a.lights) lights.push_back(parse_light(l));
+    s.lights = lights;
+  }
+  if (!a.ia.empty()) s.ambient = parse_vec3(a.ia, "--ia");
+  if (!a.background.empty()) s.background = parse_vec3(a.background, "--background");
+  if (!a.ka.empty()) s.material.has_ka = true, s.material.ka = parse_vec3(a.ka, "--ka");
+  if (!a.kd.empty()) s.material.has_kd = true, s.material.kd = parse_vec3(a.kd, "--kd");
+  if (!a.ks.empty()) s.material.has_ks = true, s.material.ks = parse_vec3(a.ks, "--ks");
+  if (a.shininess) s.material.has_shininess = true, s.material.shininess = *a.shininess;
+  if (!a.size.empty()) {
+    const glm::ivec2 wh = parse_size(a.size);
+    s.width = wh.x, s.height = wh.y;
+  }
+  if (!a.lighting.empty()) {
+    if (!has_illumination_model(a.lighting)) {
+      std::vector<std::string> names;
+      for (const auto& m : illumination_models()) names.push_back(m.name);
+      const std::string hint = closest(a.lighting, names);
+      throw UsageError("unknown --lighting '" + a.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    }
+    s.lighting = a.lighting;
+  }
+  if (a.cull) s.cull_back_faces = true;
+  return s;
+}
+
+// As `shadelab render --shape`: frame the camera and default lights on the
+// shape's bounds wherever the flags said nothing.
+void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
+  const float extent = s.kind == AnalyticShape::Kind::plane ? 0.5f * s.size
+                       : s.kind == AnalyticShape::Kind::torus ? s.radius + s.minor_radius
+                                                              : s.radius;
+  Bounds b;
+  b.empty = false;
+  const float height = s.kind == AnalyticShape::Kind::sphere ? extent : s.kind == AnalyticShape::Kind::torus ? s.minor_radius : 0.0f;
+  b.min = s.center - glm::vec3(extent, height, extent);
+  b.max = s.center + glm::vec3(extent, height, extent);
+  const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
+  const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
+  const bool moved = spec.eye || spec.target;
+  if (!spec.eye) spec.eye = framed.eye;
+  if (!spec.target) spec.target = framed.target;
+  // Clipping planes that hold the shape as seen from the actual eye (the
+  // framed camera's planes would clip the shape when the eye is closer).
+  float near = framed.near, far = framed.far;
+  if (moved) {
+    const float r = 0.5f * glm::length(b.max - b.min), d = glm::length(*spec.eye - 0.5f * (b.min + b.max));
+    near = std::max(d - 1.2f * r, 0.01f * r);
+    far = d + 1.2f * r;
+  }
+  if (!spec.near) spec.near = near;
+  if (!spec.far) spec.far = std::max(far, *spec.near * 1.01f);
+  if (!spec.lights) {
+    Camera c = framed;
+    c.eye = *spec.eye, c.target = *spec.target;
+    spec.lights = default_lights(c, b);
+  }
+}
+
+struct Renders {
+  Renderer renderer;
+  int ssaa = 1;
+  // The panel image (super-sampled when ssaa > 1).
+  Image panel(const Scene& scene, RenderSettings rs) {
+    rs.width *= ssaa, rs.height *= ssaa;
+    renderer.set_settings(rs);
+    return box_downsample(renderer.render(scene), ssaa);
+  }
+  Image exact_panel(const AnalyticShape& shape, const Scene& scene, RenderSettings rs) const {
+    rs.width *= ssaa, rs.height *= ssaa;
+    Frame f;
+    render_analytic(shape, scene, rs, f);
+    return box_downsample(f, ssaa);
+  }
+};
+
+std::string triangles_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " triangle" : " triangles"); }
+
+int run(const Args& a) {
+  if (a.models.empty() && a.shape.empty()) throw UsageError("give a MODEL (or several) or --shape; see shadelab compare --help");
+  if (!a.models.empty() && !a.shape.empty()) throw UsageError("give either MODEL files or --shape, not both");
+  if (!a.levels.empty() && a.shape.empty()) throw UsageError("--levels tessellates the analytic --shape; it needs --shape");
+  const std::string ext = std::filesystem::path(a.output).extension().string();
+  if (ext != ".svg" && ext != ".png") throw UsageError("-o: the contact sheet is .svg or .png, got '" + a.output + "'");
+  if (a.ssaa < 1 || a.ssaa > 8) throw UsageError("--ssaa must be in [1, 8]");
+  if (a.heatmap_scale && !(*a.heatmap_scale > 0 && std::isfinite(*a.heatmap_scale)))
+    throw UsageError("--heatmap-scale must be a finite number > 0");
+  if (a.threads < 0 || a.threads > 1024) throw UsageError("--threads must be in [0, 1024] (0 = all)");
+  for (const std::string& m : a.models) {
+    std::error_code ec;
+    if (std::filesystem::exists(a.output, ec) && std::filesystem::equivalent(a.output, m, ec))
+      throw UsageError("output " + a.output + " is the input file " + m);
+  }
+
+  std::vector<Shading> modes;
+  {
+    std::string cur;
+    for (std::size_t i = 0; i <= a.modes.size(); ++i) {
+      if (i < a.modes.size() && a.modes[i] != ',') {
+        cur += a.modes[i];
+        continue;
+      }
+      Shading s;
+      if (!parse_shading(cur, s) || s == Shading::mask)
+        throw UsageError("--modes: unknown mode '" + cur + "' (flat, gouraud, phong)");
+      modes.push_back(s);
+      cur.clear();
+    }
+  }
+  std::vector<int> levels;
+  if (!a.shape.empty()) {
+    for (float v : parse_float_list(a.levels.empty() ? "16" : a.levels, "--levels")) {
+      if (v < 3 || v > 4096 || v != std::floor(v)) throw UsageError("--levels: each level is an integer in [3, 4096]");
+      levels.push_back(static_cast<int>(v));
+    }
+  }
+
+  SceneSpec base_spec;
+  if (!a.scene_file.empty()) base_spec = parse_scene_json(a.scene_file);
+  merge_spec(base_spec, spec_from_flags(a));
+  if (!base_spec.width && a.size.empty()) base_spec.width = 240, base_spec.height = 180;
+  RenderSettings base;
+  base.threads = a.threads;
+
+  std::optional<AnalyticShape> shape;
+  if (!a.shape.empty()) {
+    if (base_spec.model) throw UsageError("the scene file names a model; --shape renders an analytic surface instead");
+    shape = parse_shape(a.shape);
+    frame_for_shape(*shape, base_spec);
+  }
+
+  // What each row shows: a model, or the shape at one level.
+  struct Subject {
+    std::string label;  // row caption prefix
+    ResolvedScene resolved;
+  };
+  std::vector<Subject> subjects;
+  if (shape) {
+    const ResolvedScene rs = resolve_scene(base_spec, base, Limits{});
+    for (const auto& w : rs.warnings) warn(w);
+    for (int level : levels) {
+      Subject s{"L" + std::to_string(level), rs};
+      std::vector<Material> materials = s.resolved.scene.mesh.materials;
+      s.resolved.scene.mesh = tessellate(*shape, level);
+      s.resolved.scene.mesh.materials = materials;
+      subjects.push_back(std::move(s));
+    }
+  } else {
+    for (const std::string& m : a.models) {
+      SceneSpec spec = base_spec;
+      spec.model = m;
+      Subject s{std::filesystem::path(m).filename().string(), resolve_scene(spec, base, Limits{})};
+      for (const auto& w : s.resolved.warnings) warn(w);
+      subjects.push_back(std::move(s));
+    }
+  }
+
+  Renders R{Renderer(base), a.ssaa};
+  ContactSheet sheet;
+  const RenderSettings& s0 = subjects.front().resolved.settings;
+  std::string mode_list;
+  for (Shading m : modes) mode_list += (mode_list.empty() ? "" : ", ") + std::string(mode_title(m));
+  sheet.title = !a.title.empty() ? a.title
+                                 : (shape ? shape_to_string(*shape) : subjects.size() == 1 ? subjects.front().label : std::string("models")) +
+                                       ": " + (a.terms_sequence ? "ambient, + diffuse, + specular" : mode_list) + " (" +
+                                       std::to_string(s0.width) + "x" + std::to_string(s0.height) + ", " + s0.lighting +
+                                       (a.ssaa > 1 ? ", " + std::to_string(a.ssaa) + "x" + std::to_string(a.ssaa) + " SSAA" : "") + ")";
+
+  struct PendingHeat {
+    std::size_t row, col;
+    DiffResult diff;
+    std::string caption;
+  };
+  std::vector<PendingHeat> heats;
+  double max_err = 0;
+
+  try {
+    for (const Subject& sub : subjects) {
+      const Scene& scene = sub.resolved.scene;
+      const RenderSettings& rs0 = sub.resolved.settings;
+      const std::string tris = triangles_text(scene.mesh.triangle_count());
+      if (a.terms_sequence) {
+        struct Step {
+          const char* name;
+          Terms terms;
+          bool mask;
+        };
+        const Step steps[] = {{"unlit mask", {}, true},
+                              {"ambient", {true, false, false}, false},
+                              {"+ diffuse", {true, true, false}, false},
+                              {"+ specular", {true, true, true}, false}};
+        for (Shading m : modes) {
+          std::vector<SheetPanel> row;
+          for (const Step& st : steps) {
+            RenderSettings rs = rs0;
+            rs.shading = st.mask ? Shading::mask : m;
+            rs.terms = st.terms;
+            const std::string which = subjects.size() > 1 || shape ? sub.label + ", " : "";
+            row.push_back({R.panel(scene, rs), std::string(st.name) + "\n" + mode_title(m) + ", " + which + tris});
+          }
+          sheet.rows.push_back(std::move(row));
+        }
+        if (shape && &sub == &subjects.back()) {
+          std::vector<SheetPanel> row;
+          for (const Step& st : steps) {
+            RenderSettings rs = rs0;
+            rs.shading = st.mask ? Shading::mask : Shading::phong;
+            rs.terms = st.terms;
+            row.push_back({R.exact_panel(*shape, scene, rs), std::string(st.name) + "\nexact (ray cast)"});
+          }
+          sheet.rows.push_back(std::move(row));
+        }
+        continue;
+      }
+
+      std::vector<SheetPanel> row;
+      Frame truth;
+      Image truth_img;
+      Coverage truth_cov;
+      if (shape) {
+        render_analytic(*shape, scene, rs0, truth);
+        truth_img = image_of(truth);
+        truth_cov.assign(truth.coverage.begin(), truth.coverage.end());
+      }
+      const std::size_t row_index = sheet.rows.size();
+      for (Shading m : modes) {
+        RenderSettings rs = rs0;
+        rs.shading = m;
+        row.push_back({R.panel(scene, rs), std::string(mode_title(m)) + "\n" + (shape ? sub.label + ": " : "") + tris});
+        if (shape && !a.no_heatmaps) {
+          // Reference comparison at one sample per pixel, whatever --ssaa says.
+          R.renderer.set_settings(rs);
+          const Frame& f = R.renderer.render(scene);
+          DiffResult d = diff_images(image_of(f), truth_img, Coverage(f.coverage.begin(), f.coverage.end()), truth_cov);
+          char cap[160];
+          std::snprintf(cap, sizeof cap, "|%s - exact|\nRMSE %.4f, max %.3f", mode_title(m), d.rmse, d.max_abs);
+          if (std::isfinite(d.max_abs)) max_err = std::max(max_err, d.max_abs);
+          heats.push_back({row_index + 1, row.size() - 1, std::move(d), cap});
+        }
+      }
+      if (shape) row.push_back({R.exact_panel(*shape, scene, rs0), "exact (ray cast)\n" + shape_to_string(*shape)});
+      sheet.rows.push_back(std::move(row));
+      if (shape && !a.no_heatmaps) sheet.rows.emplace_back();
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+
+  if (!heats.empty()) {
+    const double scale = a.heatmap_scale ? *a.heatmap_scale : (max_err > 0 ? max_err : 1.0 / 255.0);
+    for (PendingHeat& h : heats) {
+      auto& row = sheet.rows[h.row];
+      if (row.size() <= h.col) row.resize(h.col + 1);
+      row[h.col] = SheetPanel{render_heatmap(h.diff, scale), h.caption};
+    }
+    char note[240];
+    std::snprintf(note, sizeof note,
+                  "Heatmaps: per pixel, the largest channel error against the ray-cast shape, measured at 1 sample per pixel; "
+                  "one scale for all, black 0 to white %.3g; magenta: covered by only one of the two.",
+                  scale);
+    sheet.notes.push_back(note);
+  }
+  write_sheet(a.output, sheet);
+  if (isatty(STDERR_FILENO)) std::cerr << "wrote " << a.output << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("compare", "Render one scene in several modes (tessellations, models, terms) as a "
+                                                "labelled contact sheet, with error heatmaps against the analytic shape");
+  cmd->footer(std::string("Rows: one per MODEL, or per --levels of --shape (then each mode's error heatmap below it and the\n"
+                          "exact ray-cast render at the end). --terms-sequence: per mode, the lecture's build-up: unlit mask,\n"
+                          "ambient, + diffuse, + specular. Scene flags as for `shadelab render` (default size 240x180).\n"
+                          "Output: .svg (PNG panels embedded as base64, captions as SVG text) or .png (bitmap-font captions).\n") +
+              kExitCodesHelp);
+  cmd->add_option("model", a->models, "OBJ file(s), one row each");
+  cmd->add_option("-o,--output", a->output, "contact sheet: .svg or .png")->required();
+  cmd->add_option("--shape", a->shape, "analytic shape: sphere:CX,CY,CZ,R | torus:CX,CY,CZ,R,r | plane:CX,CY,CZ,SIZE");
+  cmd->add_option("--modes", a->modes, "comma-separated: flat,gouraud,phong")->capture_default_str();
+  cmd->add_option("--levels", a->levels, "with --shape: tessellation levels, one row each (default 16)");
+  cmd->add_flag("--terms-sequence", a->terms_sequence, "rows of the build-up: mask, ambient, + diffuse, + specular");
+  cmd->add_option("--ssaa", a->ssaa, "super-sample N x N per pixel for the panels (heatmaps stay at 1 sample)")->capture_default_str();
+  cmd->add_option("--heatmap-scale", a->heatmap_scale, "error shown as white (default: the largest error on the sheet)");
+  cmd->add_flag("--no-heatmaps", a->no_heatmaps, "with --shape: leave out the error heatmaps");
+  cmd->add_option("--title", a->title, "sheet title (default: what is compared)");
+  cmd->add_option("--scene", a->scene_file, "scene JSON file (flags override it)");
+  std::string models;
+  for (const auto& m : illumination_models()) models += (models.empty() ? "" : " | ") + m.name;
+  cmd->add_option("--lighting", a->lighting, "illumination model: " + models);
+  cmd->add_option("--size", a->size, "panel size WxH (default 240x180)");
+  cmd->add_option("--eye", a->eye, "camera position X,Y,Z");
+  cmd->add_option("--target", a->target, "point looked at X,Y,Z");
+  cmd->add_option("--up", a->up, "up vector X,Y,Z");
+  cmd->add_option("--fov", a->fov, "vertical field of view, degrees");
+  cmd->add_option("--near", a->near, "near plane distance");
+  cmd->add_option("--far", a->far, "far plane distance");
+  cmd->add_option("--ia", a->ia, "ambient intensity I_a R,G,B");
+  cmd->add_option("--ka", a->ka, "k_a R,G,B");
+  cmd->add_option("--kd", a->kd, "k_d R,G,B");
+  cmd->add_option("--ks", a->ks, "k_s R,G,B");
+  cmd->add_option("--shininess", a->shininess, "specular exponent m");
+  cmd->add_option("--light", a->lights, "a light, as for render (repeatable)");
+  cmd->add_option("--background", a->background, "background R,G,B");
+  cmd->add_flag("--cull", a->cull, "cull back faces");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+}
+
 }  // namespace shadelab::cli

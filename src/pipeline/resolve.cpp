@@ -92,6 +92,8 @@ void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch&
   interp_body<Kind>(ib, var, n, sb);
 }
 #if SHADELAB_ISA_DISPATCH
+// (Hardware gathers were tried here: fewer instructions, but slower on this
+// CPU than the compiler's scalar-load emulation, so the plain loops stay.)
 template <int Kind>
 [[SHADELAB_TARGET_AVX2]] void interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
   interp_body<Kind>(ib, var, n, sb);

@@ -28,10 +28,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr int kW = 64, kH = 48;
 
-// Gouraud colors may exceed 1 by float rounding of the weights (see
-// Robustness.GouraudColorsNeverExceedOne, a known bug); everything else
-// checks the contract exactly.
-constexpr float kColorSlack = 1e-6f;
+// Colors must stay within [0,1] exactly (Gouraud clamps its interpolated
+// colors, see Robustness.GouraudColorsNeverExceedOne).
+constexpr float kColorSlack = 0.0f;
 
 Scene scene_of(Mesh mesh) {
   Scene s;
@@ -172,10 +171,15 @@ TEST(Robustness, HugeTrianglesUpTo1e10CoverTheView) {
 }
 
 TEST(Robustness, HugeTrianglesBeyond1e11CoverTheView) {
-  GTEST_SKIP() << "known bug: the guard-band clipper loses the triangle's lower half from 1e11 on (clipper.cpp, "
-                  "clip_against: the float t = da / (da - db) cannot place the guard plane on an edge 1e11 times "
-                  "longer than the band); fix: intersect with 2D homogeneous edge equations computed in double";
-  for (float size : {1e11f, 1e12f, 1e20f, 1e30f}) expect_huge_triangle_covers_the_view(size);
+  // The clipper intersects in double precision, which holds to about 1e18.
+  for (float size : {1e11f, 1e12f, 1e15f, 1e18f}) expect_huge_triangle_covers_the_view(size);
+}
+
+TEST(Robustness, HugeTrianglesBeyond1e19CoverTheView) {
+  GTEST_SKIP() << "known limitation: from about 1e19 times the view, even the double-precision guard-band "
+                  "intersection (clipper.cpp, clip_against) cannot place the guard plane on the edge; "
+                  "fix: intersect with 2D homogeneous edge equations";
+  for (float size : {1e20f, 1e30f}) expect_huge_triangle_covers_the_view(size);
 }
 
 TEST(Robustness, VerticesAtPlusMinus1e30StayFinite) {
@@ -264,9 +268,6 @@ TEST(Robustness, DepthStaysInsideZeroOneAtTheNearAndFarPlanes) {
 }
 
 TEST(Robustness, GouraudColorsNeverExceedOne) {
-  GTEST_SKIP() << "known bug: Gouraud interpolates clamped vertex colors with weights whose float sum can exceed 1, "
-                  "so pixels between vertices lit to 1.0 come out as 1.00000012 (resolve.cpp, Shading::gouraud); "
-                  "fix: clamp the interpolated color to [0,1]";
   // The study's patch at 16x16 quads: vertex colors saturate at 1 in the highlight.
   Mesh m = make_plane(vec3(0), 2.0f, 16);
   for (std::size_t i = 0; i < m.positions.size(); ++i) m.normals[i] = glm::normalize(m.positions[i] - vec3(0, -1.5f, 0));
@@ -442,9 +443,12 @@ TEST(Robustness, WatertightHugeGridsClippedByTheGuardBand) {
 }
 
 TEST(Robustness, WatertightGridsBeyond1e11ClippedByTheGuardBand) {
-  GTEST_SKIP() << "known bug: guard-band clipping in float loses pieces of triangles 1e11 times larger than the band "
-                  "(clipper.cpp, clip_against), see Robustness.HugeTrianglesBeyond1e11CoverTheView";
-  for (float extent : {1e12f, 1e15f, 1e30f}) expect_huge_grid_watertight(extent);
+  for (float extent : {1e12f, 1e15f}) expect_huge_grid_watertight(extent);
+}
+
+TEST(Robustness, WatertightGridsBeyond1e19ClippedByTheGuardBand) {
+  GTEST_SKIP() << "known limitation: see Robustness.HugeTrianglesBeyond1e19CoverTheView";
+  for (float extent : {1e30f}) expect_huge_grid_watertight(extent);
 }
 
 TEST(Robustness, WatertightAcrossNearAndFarClipping) {

@@ -8,16 +8,20 @@ namespace {
 // Signed distance-like value of clip-space point c to a plane: >= 0 inside.
 enum Plane { kPlaneNear, kPlaneFar, kPlaneLeft, kPlaneRight, kPlaneBottom, kPlaneTop };
 
-float plane_value(const glm::vec4& c, Plane plane, const Viewport& vp) {
+// Evaluated in double: for triangles many orders of magnitude larger than
+// the guard band, float cancellation would place the intersection outside
+// the band (or lose it).
+double plane_value(const glm::dvec4& c, Plane plane, const Viewport& vp) {
+  const double gx = vp.guard_x, gy = vp.guard_y;
   switch (plane) {
-    case kPlaneNear: return c.z + c.w;             // z >= -w
-    case kPlaneFar: return c.w - c.z;              // z <= w
-    case kPlaneLeft: return c.x + vp.guard_x * c.w;   // x >= -g w
-    case kPlaneRight: return vp.guard_x * c.w - c.x;  // x <= g w
-    case kPlaneBottom: return c.y + vp.guard_y * c.w;
-    case kPlaneTop: return vp.guard_y * c.w - c.y;
+    case kPlaneNear: return c.z + c.w;      // z >= -w
+    case kPlaneFar: return c.w - c.z;       // z <= w
+    case kPlaneLeft: return c.x + gx * c.w;   // x >= -g w
+    case kPlaneRight: return gx * c.w - c.x;  // x <= g w
+    case kPlaneBottom: return c.y + gy * c.w;
+    case kPlaneTop: return gy * c.w - c.y;
   }
-  return 0.0f;
+  return 0.0;
 }
 
 void clip_against(const ClipPolygon& in, Plane plane, const Viewport& vp, ClipPolygon& out) {
@@ -25,8 +29,8 @@ void clip_against(const ClipPolygon& in, Plane plane, const Viewport& vp, ClipPo
   if (in.count == 0) return;
   for (int i = 0; i < in.count; ++i) {
     const int j = (i + 1) % in.count;
-    const float di = plane_value(in.pos[i], plane, vp);
-    const float dj = plane_value(in.pos[j], plane, vp);
+    const double di = plane_value(glm::dvec4(in.pos[i]), plane, vp);
+    const double dj = plane_value(glm::dvec4(in.pos[j]), plane, vp);
     if (di >= 0.0f) {
       out.pos[out.count] = in.pos[i];
       out.bary[out.count] = in.bary[i];
@@ -41,11 +45,11 @@ void clip_against(const ClipPolygon& in, Plane plane, const Viewport& vp, ClipPo
       const glm::vec4& pb = i_inside ? in.pos[j] : in.pos[i];
       const glm::vec3& ba = i_inside ? in.bary[i] : in.bary[j];
       const glm::vec3& bb = i_inside ? in.bary[j] : in.bary[i];
-      const float da = i_inside ? di : dj;
-      const float db = i_inside ? dj : di;
-      const float t = da / (da - db);
-      out.pos[out.count] = pa + t * (pb - pa);
-      out.bary[out.count] = ba + t * (bb - ba);
+      const double da = i_inside ? di : dj;
+      const double db = i_inside ? dj : di;
+      const double t = da / (da - db);
+      out.pos[out.count] = glm::vec4(glm::dvec4(pa) + t * (glm::dvec4(pb) - glm::dvec4(pa)));
+      out.bary[out.count] = glm::vec3(glm::dvec3(ba) + t * (glm::dvec3(bb) - glm::dvec3(ba)));
       ++out.count;
     }
   }

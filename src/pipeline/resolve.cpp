@@ -1,5 +1,7 @@
 #include "pipeline/resolve.h"
 
+#include <glm/common.hpp>
+
 #include <cstring>
 #include <type_traits>
 
@@ -183,7 +185,11 @@ struct Resolver {
       const int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
       weights(first, n, ib, pieces);
       interp(ib, var, n, sb);
-      for (int j = 0; j < n; ++j) frame.color[fidx[first + static_cast<std::size_t>(j)]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+      // The vertex colors are in [0,1], but the float weights can sum to
+      // 1 + 1 ulp: clamp so the frame keeps its [0,1] contract.
+      for (int j = 0; j < n; ++j)
+        frame.color[fidx[first + static_cast<std::size_t>(j)]] =
+            glm::clamp(glm::vec3(sb.r[j], sb.g[j], sb.b[j]), glm::vec3(0.0f), glm::vec3(1.0f));
     }
   }
 

@@ -77,3 +77,6 @@ if [ -f "$SHARED/spot/spot_control_mesh.obj" ] && [ -f "$SHARED/spot/spot_triang
     --kd 0.8,0.3,0.2 --ks 0.6,0.6,0.6 --shininess 40 --ssaa 2 --title "Spot: the build-up" \
     -o "$OUT/shared_spot_buildup.png"
 fi
+
+# The stability studies' figures, tables and JSON (docs/stability.md).
+$S study all --threads 1 --out "$OUT/stability"

@@ -176,9 +176,6 @@ TEST(Robustness, HugeTrianglesBeyond1e11CoverTheView) {
 }
 
 TEST(Robustness, HugeTrianglesBeyond1e19CoverTheView) {
-  GTEST_SKIP() << "known limitation: from about 1e19 times the view, even the double-precision guard-band "
-                  "intersection (clipper.cpp, clip_against) cannot place the guard plane on the edge; "
-                  "fix: intersect with 2D homogeneous edge equations";
   for (float size : {1e20f, 1e30f}) expect_huge_triangle_covers_the_view(size);
 }
 
@@ -447,7 +444,6 @@ TEST(Robustness, WatertightGridsBeyond1e11ClippedByTheGuardBand) {
 }
 
 TEST(Robustness, WatertightGridsBeyond1e19ClippedByTheGuardBand) {
-  GTEST_SKIP() << "known limitation: see Robustness.HugeTrianglesBeyond1e19CoverTheView";
   for (float extent : {1e30f}) expect_huge_grid_watertight(extent);
 }
 

@@ -32,3 +32,7 @@ add_custom_target(update-goldens
   COMMAND git -C ${PROJECT_SOURCE_DIR} diff --stat -- tests/golden
   DEPENDS shadelab_tests
   COMMENT "Regenerating tests/golden (then: git diff --stat tests/golden)")
+
+if(SHADELAB_FUZZ)
+  add_subdirectory(fuzz)
+endif()

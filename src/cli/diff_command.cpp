@@ -1,7 +1,9 @@
 // `shadelab diff A B`: compare two images, print metrics, gate on them.
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -32,7 +34,7 @@ struct DiffArgs {
   double threshold = kDefaultDiffThreshold;
   std::optional<double> fail_above;
   std::optional<double> fail_percent;
-  std::optional<std::uint64_t> max_mismatch;
+  std::optional<std::int64_t> max_mismatch;  // signed, so CLI11 hands "-1" to our check instead of wrapping it
   bool json = false;
   std::string heatmap_path, side_by_side_path;
   std::optional<double> scale;
@@ -42,7 +44,28 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw UsageError(message);
 }
 
+// An output must not replace one of the inputs (`--heatmap a.png` for
+// `diff a.png b.png` would destroy a), and its type is checked before the
+// (possibly large) images are read.
+void check_output(const std::string& out, const char* flag, const DiffArgs& args) {
+  if (out.empty()) return;
+  namespace fs = std::filesystem;
+  std::string ext = fs::path(out).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png" && ext != ".pfm" && ext != ".hdr")
+    throw UsageError(std::string(flag) + " " + out + ": unsupported image type '" + ext + "' (supported: .png, .pfm, .hdr)");
+  for (const std::string* in : {&args.a_path, &args.b_path, &args.mask_a, &args.mask_b}) {
+    std::error_code ec;
+    if (!in->empty() && (out == *in || (fs::exists(out, ec) && fs::equivalent(out, *in, ec))))
+      throw UsageError(std::string(flag) + " " + out + " is the input " + *in + "; refusing to overwrite an input");
+  }
+}
+
 void validate(const DiffArgs& args) {
+  check_output(args.heatmap_path, "--heatmap", args);
+  check_output(args.side_by_side_path, "--side-by-side", args);
+  if (!args.heatmap_path.empty() && args.heatmap_path == args.side_by_side_path)
+    throw UsageError("--heatmap and --side-by-side are both " + args.heatmap_path);
   require(std::isfinite(args.threshold) && args.threshold >= 0.0, "--threshold must be a finite number >= 0");
   if (args.fail_above) require(std::isfinite(*args.fail_above) && *args.fail_above >= 0.0, "--fail must be >= 0");
   if (args.fail_percent)
@@ -63,7 +86,7 @@ Coverage load_coverage(const Image& image, const std::string& mask_path, const c
 bool passes(const DiffResult& d, const DiffArgs& args) {
   if (args.fail_above && d.max_abs > *args.fail_above) return false;  // max_abs is +inf for NaN/Inf
   if (args.fail_percent && d.over_threshold_fraction * 100.0 > *args.fail_percent) return false;
-  if (args.max_mismatch && d.coverage_mismatch > *args.max_mismatch) return false;
+  if (args.max_mismatch && d.coverage_mismatch > static_cast<std::uint64_t>(*args.max_mismatch)) return false;
   return true;
 }
 
@@ -159,7 +182,11 @@ void add_diff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--fail", args->fail_above, "Fail if any compared pixel has a channel error > T");
   cmd->add_option("--fail-percent", args->fail_percent,
                   "Fail if more than P percent of compared pixels are over --threshold");
-  cmd->add_option("--max-mismatch", args->max_mismatch, "Fail if more than N pixels are covered in only one image");
+  cmd->add_option("--max-mismatch", args->max_mismatch, "Fail if more than N pixels are covered in only one image")
+      ->check([](const std::string& v) -> std::string {  // CLI11 would wrap "-1" to 2^64-1: no gate at all
+        return v.empty() || v.find_first_not_of("0123456789") != std::string::npos ? "must be a whole number >= 0, got " + v
+                                                                                   : "";
+      });
   cmd->add_flag("--json", args->json, "Print one JSON object instead of text lines");
   cmd->add_option("--heatmap", args->heatmap_path, "Write a false-colour error map with a colour bar (.png/.pfm/.hdr)");
   cmd->add_option("--side-by-side", args->side_by_side_path, "Write A | B | heatmap as one image");

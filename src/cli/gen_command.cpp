@@ -1,6 +1,9 @@
 // `shadelab gen SHAPE [params] -o FILE.obj`: writes a procedural mesh with
 // exact normals, the reference models for the shading comparisons.
+#include <cctype>
 #include <charconv>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -36,7 +39,22 @@ std::string fmt(float v) {  // shortest exact text, so the header reproduces the
   return std::string(buf, r.ptr);
 }
 
+// The OBJ loader refuses coordinates beyond this (obj_loader.cpp kMaxCoordinate),
+// so gen does not write a file shadelab cannot read back.
+constexpr float kMaxCoordinate = 1e15f;
+
+void check_output_name(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj") throw UsageError("-o " + path + ": gen writes Wavefront OBJ; the file name must end in .obj");
+}
+
 void write(const std::string& shape, const GenOptions& o, const Mesh& mesh, const std::string& params) {
+  for (const glm::vec3& p : mesh.positions)
+    for (int k = 0; k < 3; ++k)
+      if (!(std::abs(p[k]) <= kMaxCoordinate))
+        throw UsageError(shape + ": these parameters put vertices at " + fmt(p[k]) +
+                         ", beyond the +-1e15 the OBJ loader accepts");
   // The header records how to make the file again.
   const std::string header = "shadelab gen " + shape + params + " --center " + o.center +
                              (o.no_normals ? " --no-normals" : "") + "\ncounter-clockwise faces seen from outside" +
@@ -69,6 +87,7 @@ void add_gen_command(CLI::App& app, int& exit_code) {
   auto run = [o, &exit_code](const std::string& shape, auto make) {
     return [o, &exit_code, shape, make] {
       exit_code = guarded([&] {
+        check_output_name(o->output);
         const glm::vec3 center = parse_vec3(o->center, "--center");
         std::string params;
         const Mesh mesh = make(center, params);

@@ -58,6 +58,14 @@ int main(int argc, char** argv) {
     return shadelab::kExitUsage;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    // "shadelab rendr ...": CLI11 only says a subcommand is required.
+    std::vector<std::string> names;
+    for (const CLI::App* s : app.get_subcommands({})) names.push_back(s->get_name());
+    if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string hint = shadelab::cli::closest(argv[1], names);
+      std::cerr << "shadelab: unknown command '" << argv[1] << "'"
+                << (hint.empty() ? "" : "; did you mean '" + hint + "'?") << "\n";
+    }
     return shadelab::kExitUsage;
   }
   return exit_code;

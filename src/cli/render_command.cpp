@@ -3,15 +3,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "core/strict_parse.h"
 #include "shadelab/analytic.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
@@ -22,16 +28,108 @@
 namespace shadelab::cli {
 namespace {
 
+// Numeric flags arrive as text and are parsed in parse_numbers(), strictly
+// (std::from_chars: no locale, no hex, no nan/inf, nothing after the number).
+// CLI11 2.1 would accept "nan" for a float and wrap "-1" into an unsigned
+// limit, i.e. silently switch the limit off.
+struct NumberFlags {
+  std::string fov, near, far, shininess, crease;
+  std::string threads, frames, tile;
+  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners;
+};
+
 struct RenderArgs {
   std::string model, output, scene_file, depth_out, coverage_out, shape;
   std::string mode, lighting, terms, size, eye, target, up, ia, ka, kd, ks, background, interpolation;
+  NumberFlags text;
   std::optional<float> fov, near, far, shininess, crease;
   std::vector<std::string> lights;
   int threads = 0, frames = 0, tile = 64;
   bool cull = false, no_renormalize = false;
   Limits limits;
-  double max_file_mb = 1024, max_memory_mb = 8192;
 };
+
+// The most threads --threads accepts: libgomp keeps per-thread start data on
+// the stack, and ~100,000 threads overflow it (a segfault, not an error).
+constexpr std::uint64_t kMaxThreads = 1024;
+// The image writers take at most this many pixels (16384 x 16384).
+constexpr std::uint64_t kMaxWritablePixels = 1ull << 28;
+// --max-file-mb / --max-memory-mb: at most 2^40 MiB, so bytes fit in 64 bits.
+constexpr double kMaxMiB = 1099511627776.0;
+
+std::optional<float> float_flag(const std::string& text, const char* flag) {
+  if (text.empty()) return std::nullopt;
+  return parse_float_strict(text, flag);
+}
+
+// A whole number in [lo, hi]; "-1", "1e6", "0x10" and "12abc" are errors.
+std::uint64_t count_flag(const std::string& text, const char* flag, std::uint64_t lo, std::uint64_t hi) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, v);
+  if (text.empty() || r.ptr != end || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range))
+    throw UsageError(std::string(flag) + ": '" + text + "' is not a whole number");
+  if (r.ec == std::errc::result_out_of_range || v < lo || v > hi)
+    throw UsageError(std::string(flag) + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     text);
+  return v;
+}
+
+double mib_flag(const std::string& text, const char* flag) {
+  const double v = parse_float_strict(text, flag);
+  if (!(v > 0.0 && v <= kMaxMiB)) throw UsageError(std::string(flag) + ": must be > 0 and at most 2^40 MiB, got " + text);
+  return v;
+}
+
+void parse_numbers(RenderArgs& a) {
+  const NumberFlags& t = a.text;
+  a.fov = float_flag(t.fov, "--fov");
+  a.near = float_flag(t.near, "--near");
+  a.far = float_flag(t.far, "--far");
+  a.shininess = float_flag(t.shininess, "--shininess");
+  a.crease = float_flag(t.crease, "--crease-angle");
+  if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, kMaxThreads));
+  if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
+  if (!t.tile.empty()) a.tile = static_cast<int>(count_flag(t.tile, "--tile-size", 4, 1024));
+  Limits& l = a.limits;
+  if (!t.max_size.empty()) l.max_image_side = static_cast<int>(count_flag(t.max_size, "--max-size", 1, 32768));
+  if (!t.max_triangles.empty()) l.max_triangles = count_flag(t.max_triangles, "--max-triangles", 1, 0xffffffffu / 3);
+  if (!t.max_line.empty()) l.max_line_bytes = count_flag(t.max_line, "--max-line", 1, 1ull << 40);
+  if (!t.max_corners.empty()) l.max_polygon_corners = count_flag(t.max_corners, "--max-corners", 3, 1ull << 32);
+  if (!t.max_file_mb.empty())
+    l.max_file_bytes = static_cast<std::uint64_t>(std::ceil(mib_flag(t.max_file_mb, "--max-file-mb") * 1048576.0));
+  if (!t.max_memory_mb.empty())
+    l.max_memory_bytes = static_cast<std::uint64_t>(std::ceil(mib_flag(t.max_memory_mb, "--max-memory-mb") * 1048576.0));
+}
+
+std::string lower_extension(const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  const auto dot = name.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : name.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// Every output is checked before anything is loaded or rendered, so a typo
+// in -o fails in milliseconds instead of after a long render.
+void check_output(const std::string& path, const char* flag, const std::vector<std::string>& allowed) {
+  if (path.empty()) return;
+  const std::string ext = lower_extension(path);
+  if (std::find(allowed.begin(), allowed.end(), ext) == allowed.end()) {
+    std::string list;
+    for (const auto& e : allowed) list += (list.empty() ? "" : ", ") + e;
+    throw OutputError(path + ": unsupported image type '" + ext + "' for " + flag + " (supported: " + list + ")");
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw OutputError(path + ": is a directory");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec))
+    throw OutputError(path + ": the folder '" + dir.string() + "' does not exist (" + flag + ")");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw OutputError(path + ": the folder '" + dir.string() + "' is not writable (" + flag + ")");
+}
 
 void same_file_guard(const std::string& out, const std::string& in) {
   if (out.empty() || in.empty()) return;
@@ -67,7 +165,11 @@ SceneSpec spec_from_flags(const RenderArgs& a) {
   }
   if (!a.mode.empty()) {
     Shading sh;
-    if (!parse_shading(a.mode, sh)) throw UsageError("unknown --mode '" + a.mode + "' (mask, flat, gouraud, phong)");
+    if (!parse_shading(a.mode, sh)) {
+      const std::string hint = closest(a.mode, {"mask", "flat", "gouraud", "phong"});
+      throw UsageError("unknown --mode '" + a.mode + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                       " (mask, flat, gouraud, phong)");
+    }
     s.shading = sh;
   }
   if (!a.lighting.empty()) {
@@ -75,7 +177,10 @@ SceneSpec spec_from_flags(const RenderArgs& a) {
       std::vector<std::string> names;
       for (const auto& m : illumination_models()) names.push_back(m.name);
       const std::string hint = closest(a.lighting, names);
-      throw UsageError("unknown --lighting '" + a.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw UsageError("unknown --lighting '" + a.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                       " (" + list + ")");
     }
     s.lighting = a.lighting;
   }
@@ -101,10 +206,19 @@ void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
   b.max = s.center + glm::vec3(extent, height, extent);
   const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
   const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
+  const bool own_eye = spec.eye.has_value();
   if (!spec.eye) spec.eye = framed.eye;
   if (!spec.target) spec.target = framed.target;
-  if (!spec.near) spec.near = framed.near;
-  if (!spec.far) spec.far = framed.far;
+  // Near and far must bracket the shape as seen from the eye actually used,
+  // not from the framed one (a given --eye may be much closer).
+  float near = framed.near, far = framed.far;
+  if (own_eye) {
+    const float d = glm::length(*spec.eye - s.center), r = glm::length(b.max - b.min) * 0.5f;
+    near = std::max(d - 1.5f * r, 1e-3f * (d + r));
+    far = d + 2.0f * r;
+  }
+  if (!spec.near) spec.near = near;
+  if (!spec.far) spec.far = far;
   if (!spec.lights) {
     Camera c = framed;
     c.eye = *spec.eye, c.target = *spec.target;
@@ -113,8 +227,16 @@ void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
 }
 
 int run(RenderArgs& a) {
-  a.limits.max_file_bytes = static_cast<std::uint64_t>(a.max_file_mb * 1024.0 * 1024.0);
-  a.limits.max_memory_bytes = static_cast<std::uint64_t>(a.max_memory_mb * 1024.0 * 1024.0);
+  parse_numbers(a);
+  check_output(a.output, "-o", {".png", ".pfm", ".hdr"});
+  check_output(a.depth_out, "--depth", {".pfm"});
+  check_output(a.coverage_out, "--coverage", {".png"});
+  {
+    const std::string outs[3] = {a.output, a.depth_out, a.coverage_out};
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        if (!outs[i].empty() && outs[i] == outs[j]) throw UsageError("two outputs are both " + outs[i]);
+  }
   SceneSpec spec;
   if (!a.scene_file.empty()) spec = parse_scene_json(a.scene_file);
   merge_spec(spec, spec_from_flags(a));
@@ -144,6 +266,11 @@ int run(RenderArgs& a) {
   if (rs.settings.width > a.limits.max_image_side || rs.settings.height > a.limits.max_image_side)
     throw UsageError("image " + std::to_string(rs.settings.width) + "x" + std::to_string(rs.settings.height) +
                      " is over the limit of " + std::to_string(a.limits.max_image_side) + " per side (raise with --max-size)");
+  if (static_cast<std::uint64_t>(rs.settings.width) * static_cast<std::uint64_t>(rs.settings.height) > kMaxWritablePixels)
+    throw UsageError("image " + std::to_string(rs.settings.width) + "x" + std::to_string(rs.settings.height) + " has " +
+                     std::to_string(static_cast<std::uint64_t>(rs.settings.width) * rs.settings.height) +
+                     " pixels; the image writers take at most " + std::to_string(kMaxWritablePixels) +
+                     " (16384x16384)");
 
   Renderer renderer(rs.settings);
   Frame analytic_frame;
@@ -219,31 +346,31 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--eye", args->eye, "camera position X,Y,Z (default: frames the model)");
   cmd->add_option("--target", args->target, "point looked at X,Y,Z");
   cmd->add_option("--up", args->up, "up vector X,Y,Z (default 0,1,0)");
-  cmd->add_option("--fov", args->fov, "vertical field of view, degrees (default 45)");
-  cmd->add_option("--near", args->near, "near plane distance");
-  cmd->add_option("--far", args->far, "far plane distance");
+  cmd->add_option("--fov", args->text.fov, "vertical field of view, degrees (default 45)");
+  cmd->add_option("--near", args->text.near, "near plane distance");
+  cmd->add_option("--far", args->text.far, "far plane distance");
   cmd->add_option("--ia", args->ia, "ambient intensity I_a R,G,B (default 1,1,1)");
   cmd->add_option("--ka", args->ka, "ambient reflectance k_a R,G,B (overrides MTL Ka)");
   cmd->add_option("--kd", args->kd, "diffuse reflectance k_d R,G,B (overrides MTL Kd)");
   cmd->add_option("--ks", args->ks, "specular reflectance k_s R,G,B (overrides MTL Ks)");
-  cmd->add_option("--shininess", args->shininess, "specular exponent m (overrides MTL Ns)");
+  cmd->add_option("--shininess", args->text.shininess, "specular exponent m (overrides MTL Ns)");
   cmd->add_option("--light", args->lights, "a light (repeatable; default: a key and a fill light)");
   cmd->add_option("--background", args->background, "background color R,G,B (default 0,0,0)");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)");
-  cmd->add_option("--frames", args->frames, "benchmark: render N more frames after a warm-up, print a JSON line");
+  cmd->add_option("--threads", args->text.threads, "worker threads, at most 1024 (default 0: all cores)");
+  cmd->add_option("--frames", args->text.frames, "benchmark: render N more frames after a warm-up, print a JSON line");
   cmd->add_option("--depth", args->depth_out, "also write window depth as a one-channel PFM");
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
   cmd->add_flag("--cull", args->cull, "cull back faces (default off, as OpenGL)");
-  cmd->add_option("--tile-size", args->tile, "tile side in pixels (speed only; the image does not change)");
+  cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (speed only; the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
-  cmd->add_option("--crease-angle", args->crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
-  cmd->add_option("--max-size", args->limits.max_image_side, "limit: image side in pixels (default 16384)");
-  cmd->add_option("--max-triangles", args->limits.max_triangles, "limit: triangles after triangulation (default 5e7)");
-  cmd->add_option("--max-file-mb", args->max_file_mb, "limit: input file size in MiB (default 1024)");
-  cmd->add_option("--max-memory-mb", args->max_memory_mb, "limit: estimated memory in MiB (default 8192)");
-  cmd->add_option("--max-line", args->limits.max_line_bytes, "limit: OBJ/MTL line length in bytes (default 1 MiB)");
-  cmd->add_option("--max-corners", args->limits.max_polygon_corners, "limit: corners of one face (default 1024)");
+  cmd->add_option("--crease-angle", args->text.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
+  cmd->add_option("--max-size", args->text.max_size, "limit: image side in pixels (default 16384; the renderer takes at most 32768)");
+  cmd->add_option("--max-triangles", args->text.max_triangles, "limit: triangles after triangulation (default 50000000)");
+  cmd->add_option("--max-file-mb", args->text.max_file_mb, "limit: input file size in MiB (default 1024)");
+  cmd->add_option("--max-memory-mb", args->text.max_memory_mb, "limit: estimated memory in MiB (default 8192)");
+  cmd->add_option("--max-line", args->text.max_line, "limit: OBJ/MTL line length in bytes (default 1048576)");
+  cmd->add_option("--max-corners", args->text.max_corners, "limit: corners of one face (default 1024)");
   cmd->callback([args, &exit_code]() { exit_code = guarded([&] { return run(*args); }); });
 }
 

@@ -174,6 +174,19 @@ Image read_png(const std::string& path, const std::vector<unsigned char>& file) 
     throw InputError(path, 0, "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " +
                                   std::to_string(kMaxPixels) + " pixel limit");
 
+  // 16-bit PNGs keep their precision; everything else is 8-bit.
+  // Decode before allocating the float image: a 121-byte PNG whose header
+  // claims 16000x16000 made us zero-fill 3 GB (13 s) before stb noticed the
+  // pixels were missing. stb's own buffer is only touched as data arrives.
+  const bool wide = stbi_is_16_bit_from_memory(bytes, len) != 0;
+  void* raw = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, len, &w, &h, &comp, 0))
+                   : static_cast<void*>(stbi_load_from_memory(bytes, len, &w, &h, &comp, 0));
+  if (!raw) throw InputError(path, 0, std::string("PNG decoding failed (") + stbi_failure_reason() + ")");
+  struct Free {
+    void* p;
+    ~Free() { stbi_image_free(p); }
+  } free_raw{raw};
+
   Image img;
   img.width = w;
   img.height = h;
@@ -181,12 +194,6 @@ Image read_png(const std::string& path, const std::vector<unsigned char>& file) 
   img.rgb.resize(n);
   img.has_alpha = comp == 2 || comp == 4;
   if (img.has_alpha) img.alpha_mask.resize(n);
-
-  // 16-bit PNGs keep their precision; everything else is 8-bit.
-  const bool wide = stbi_is_16_bit_from_memory(bytes, len) != 0;
-  void* raw = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, len, &w, &h, &comp, 0))
-                   : static_cast<void*>(stbi_load_from_memory(bytes, len, &w, &h, &comp, 0));
-  if (!raw) throw InputError(path, 0, std::string("PNG decoding failed (") + stbi_failure_reason() + ")");
   const float inv = wide ? 1.0f / 65535.0f : 1.0f / 255.0f;
   const auto sample = [&](std::size_t k) -> float {
     return wide ? static_cast<const stbi_us*>(raw)[k] * inv : static_cast<const stbi_uc*>(raw)[k] * inv;
@@ -202,7 +209,6 @@ Image read_png(const std::string& path, const std::vector<unsigned char>& file) 
     }
     if (img.has_alpha) img.alpha_mask[i] = sample(base + static_cast<std::size_t>(colors)) > 0.0f ? 1 : 0;
   }
-  stbi_image_free(raw);
   return img;
 }
 
@@ -396,37 +402,77 @@ void write_file_atomic(const std::string& path, const void* bytes, std::size_t s
   if (base.empty() || (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)))
     throw OutputError(path + ": is a directory");
 
+  // Writes everything to fd, then fsyncs (before the rename: otherwise a
+  // crash can leave the new name pointing at an empty file on some file
+  // systems). Returns 0 or the errno of what failed, with *what set.
+  const auto fill = [&](int fd, const char** what) -> int {
+    const auto* p = static_cast<const unsigned char*>(bytes);
+    std::size_t left = size;
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        *what = "cannot write";
+        return errno;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0 && errno != EINVAL) {
+      *what = "cannot sync";
+      return errno;
+    }
+    return 0;
+  };
+  const auto move_into_place = [&](const std::string& temp) {
+    if (::rename(temp.c_str(), path.c_str()) != 0) {
+      const int err = errno;
+      ::unlink(temp.c_str());
+      fail_write(path, "cannot replace the file", err);
+    }
+  };
+
+  // First choice: an unnamed O_TMPFILE in the target's folder that only gets
+  // a (temporary) name once it is complete, so a kill at any point while
+  // writing, SIGKILL included, leaves no file at all. Then rename as below.
+  // Falls back to a named temporary file where the kernel or the file system
+  // has no O_TMPFILE, or /proc is missing for linkat.
+  {
+    Fd fd(::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666));
+    if (fd.get() >= 0) {
+      const char* what = nullptr;
+      if (const int err = fill(fd.get(), &what)) fail_write(path, what, err);  // ~Fd closes: the data vanishes
+      const std::string proc = "/proc/self/fd/" + std::to_string(fd.get());
+      static thread_local std::mt19937_64 rng{std::random_device{}() ^ static_cast<std::uint64_t>(::getpid())};
+      static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+      for (int attempt = 0; attempt < 100; ++attempt) {
+        std::string temp = dir + "/." + base + ".";
+        for (int i = 0; i < 6; ++i) temp += kAlphabet[rng() % (sizeof kAlphabet - 1)];
+        if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, temp.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+          move_into_place(temp);
+          return;
+        }
+        if (errno != EEXIST) break;  // no /proc, or links not allowed here: use the named way
+      }
+    } else if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL) {
+      fail_write(path, "cannot create a temporary file in '" + dir + "'", errno);
+    }
+  }
+
   std::string temp;
   Fd fd(create_temp(path, dir, base, temp));
-  const auto fail = [&](const std::string& what, int err) {
+  const char* what = nullptr;
+  if (const int err = fill(fd.get(), &what)) {
     ::close(fd.release());
     ::unlink(temp.c_str());
     fail_write(path, what, err);
-  };
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  std::size_t left = size;
-  while (left > 0) {
-    const ssize_t n = ::write(fd.get(), p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write", errno);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
   }
-  // fsync before rename: otherwise a crash can leave the new name pointing at
-  // an empty file on some file systems.
-  if (::fsync(fd.get()) != 0 && errno != EINVAL) fail("cannot sync", errno);
   if (::close(fd.release()) != 0) {
     const int err = errno;
     ::unlink(temp.c_str());
     fail_write(path, "cannot write", err);
   }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    fail_write(path, "cannot replace the file", err);
-  }
+  move_into_place(temp);
 }
 
 }  // namespace shadelab

@@ -207,6 +207,13 @@ std::string read_regular_file(const std::string& path, std::uint64_t max_bytes, 
     got += static_cast<std::size_t>(r);
   }
   out.size = got;
+  // A UTF-8 byte order mark (Windows editors write one) would hide the first
+  // line from tinyobj ("\xEF\xBB\xBFv 0 0 0" is not a 'v' line), and its
+  // vertex would silently be missing. Line 1 stays line 1.
+  if (got >= 3 && std::memcmp(out.data.get(), "\xEF\xBB\xBF", 3) == 0) {
+    std::memmove(out.data.get(), out.data.get() + 3, got - 3);
+    out.size = got -= 3;
+  }
   if (got == 0) return "is empty";
   return "";
 }
@@ -268,6 +275,50 @@ std::uint64_t count_corners(const char* p, const char* e) {
     if (p == e) return n;
     ++n;
     while (p < e && !is_blank(*p)) ++p;
+  }
+}
+
+// The indices of one face line (after "f"). tinyobj reads each with atoi, so
+// "99999999999" becomes -1 (silently the last vertex) and "2x" becomes 2;
+// only a 0 makes it fail. Each corner must be v, v/vt, v//vn or v/vt/vn,
+// every index an optionally signed decimal that fits in an int. Returns ""
+// or the problem.
+std::string check_face_indices(const char* p, const char* e) {
+  std::uint64_t corner = 0;
+  for (;;) {
+    p = skip_blanks(p, e);
+    if (p == e) return "";
+    ++corner;
+    const char* t = p;
+    while (p < e && !is_blank(*p)) ++p;
+    const std::string_view token(t, static_cast<std::size_t>(p - t));
+    int part = 0;
+    for (std::size_t i = 0; i <= token.size(); ++part) {
+      const std::size_t j = std::min(token.find('/', i), token.size());
+      const std::string_view digits = token.substr(i, j - i);
+      i = j + 1;
+      if (part >= 3) return "face corner " + std::to_string(corner) + " '" + std::string(token) + "' has more than 3 indices";
+      if (digits.empty()) {
+        if (part == 0) return "face corner " + std::to_string(corner) + " '" + std::string(token) + "' has no position index";
+        continue;  // v//vn, or a trailing '/'
+      }
+      std::size_t k = digits[0] == '-' || digits[0] == '+' ? 1 : 0;
+      std::uint64_t value = 0;
+      if (k == digits.size()) value = 1ull << 40;  // a lone sign: reported as malformed below
+      for (; k < digits.size(); ++k) {
+        if (digits[k] < '0' || digits[k] > '9') {
+          value = 1ull << 40;
+          break;
+        }
+        if (value <= 0x7fffffffu) value = value * 10 + static_cast<std::uint64_t>(digits[k] - '0');
+      }
+      if (value == 1ull << 40)
+        return "face has a zero or malformed index: corner " + std::to_string(corner) + " index '" + std::string(digits) +
+               "' is not a number";
+      if (value > 0x7fffffffu)
+        return "face corner " + std::to_string(corner) + " index " + std::string(digits) +
+               " is out of range (indices are at most 2,147,483,647)";
+    }
   }
 }
 
@@ -349,6 +400,8 @@ ObjScan prescan_obj(const std::string& path, const Buffer& b, const Limits& limi
                          "face has " + with_commas(n) + " corners, over the limit of " +
                              with_commas(limits.max_polygon_corners) + " (raise it with --max-corners)");
       }
+      if (const std::string problem = check_face_indices(s + 2, e); !problem.empty())
+        throw InputError(path, l, problem);
       if (n < 3) {
         ++scan.short_faces;
       } else {

@@ -420,15 +420,28 @@ void read_camera(const Reader& r, const Node& n, SceneSpec& s) {
     if (s.near && !(*s.far > *s.near)) r.fail(*v, "must be greater than near (" + num(*s.near) + "), got " + num(*s.far));
   }
   if (s.eye && s.target && *s.eye == *s.target) r.fail(n, "eye and target must differ, both are " + vec(*s.eye));
+  // Said here too (resolve_scene checks the final camera, without a line).
+  if (s.eye && s.target && s.up) {
+    const glm::vec3 view = *s.target - *s.eye;
+    if (!(glm::length(glm::cross(*s.up, view)) > 1e-6f * glm::length(*s.up) * glm::length(view)))
+      r.fail(*r.get(n, "up"), "must not be parallel to the view direction " + vec(view) + ", got " + vec(*s.up));
+  }
 }
 
 void read_image(const Reader& r, const Node& n, SceneSpec& s) {
   r.keys(n, {"width", "height", "background"});
-  // The upper bound is Limits::max_image_side (--max-size), checked in resolve_scene.
+  // The configurable bound is Limits::max_image_side (--max-size, default
+  // 16384), checked in resolve_scene; beyond the renderer's own maximum
+  // (kMaxImageSide in src/pipeline/viewport.h) no flag helps, so that is
+  // said here, with the line.
+  constexpr int kRendererMaxSide = 32768;
   for (const char* key : {"width", "height"})
     if (auto v = r.get(n, key)) {
       const int side = r.integer(*v);
       if (side < 1) r.fail(*v, "must be at least 1, got " + std::to_string(side));
+      if (side > kRendererMaxSide)
+        r.fail(*v, "must be at most " + std::to_string(kRendererMaxSide) + " (the renderer's limit), got " +
+                       std::to_string(side));
       (key[0] == 'w' ? s.width : s.height) = side;
     }
   if (auto v = r.get(n, "background")) s.background = r.color(*v);

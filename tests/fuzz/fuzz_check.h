@@ -1,0 +1,125 @@
+// Shared by the fuzz targets: what every rendered frame must satisfy, and a
+// loud abort() naming the broken rule (libFuzzer then saves the input).
+#pragma once
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <glm/mat4x4.hpp>
+
+#include "pipeline/clipper.h"
+#include "pipeline/vertex_stage.h"
+#include "pipeline/viewport.h"
+#include "shadelab/frame.h"
+#include "shadelab/mesh.h"
+#include "shadelab/render.h"
+#include "shadelab/scene.h"
+
+namespace shadelab::fuzz {
+
+[[noreturn]] inline void fail(const char* what, long a = -1, double v = 0.0) {
+  std::fprintf(stderr, "FUZZ INVARIANT BROKEN: %s (index %ld, value %.9g)\n", what, a, v);
+  std::abort();
+}
+
+// Colors are documented as clamped to [0,1]; Gouraud's interpolation may
+// overshoot by float rounding of the weights, hence the small slack.
+inline void check_frame(const Frame& f, int width, int height, const glm::vec3& background) {
+  const auto n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (f.width != width || f.height != height || f.color.size() != n || f.depth.size() != n || f.coverage.size() != n)
+    fail("frame has the wrong size");
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const float v = f.color[i][c];
+      if (!std::isfinite(v)) fail("color is NaN or Inf", static_cast<long>(i), v);
+      if (v < -1e-3f || v > 1.001f) fail("color outside [0,1]", static_cast<long>(i), v);
+    }
+    const float d = f.depth[i];
+    if (!(d >= 0.0f && d <= 1.0f)) fail("depth outside [0,1] (or NaN)", static_cast<long>(i), d);
+    if (f.coverage[i] > 1) fail("coverage is not 0 or 1", static_cast<long>(i), f.coverage[i]);
+    if (!f.coverage[i]) {
+      if (d != 1.0f) fail("uncovered pixel with depth != 1", static_cast<long>(i), d);
+      if (f.color[i] != background) fail("uncovered pixel is not the background", static_cast<long>(i), f.color[i].r);
+    }
+  }
+}
+
+// The invariants load_obj promises (and the renderer relies on).
+inline void check_mesh(const Mesh& m) {
+  if (m.normals.size() != m.positions.size()) fail("normals and positions differ in count");
+  if (m.vertex_material.size() != m.positions.size()) fail("vertex_material and positions differ in count");
+  if (m.materials.empty()) fail("no materials");
+  if (m.triangles.empty()) fail("no triangles after a successful load");
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (m.triangles[t][k] >= m.positions.size()) fail("triangle index out of range", static_cast<long>(t));
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::abs(m.positions[v][k]) <= 1e15f)) fail("position not finite or beyond 1e15", static_cast<long>(v));
+      if (!std::isfinite(m.normals[v][k])) fail("normal not finite", static_cast<long>(v));
+    }
+    const float len = std::sqrt(m.normals[v].x * m.normals[v].x + m.normals[v].y * m.normals[v].y +
+                                m.normals[v].z * m.normals[v].z);
+    if (!(std::abs(len - 1.0f) < 1e-3f)) fail("normal not unit length", static_cast<long>(v), len);
+    if (m.vertex_material[v] >= m.materials.size()) fail("vertex_material out of range", static_cast<long>(v));
+  }
+  for (const Material& mat : m.materials) {
+    for (const glm::vec3& c : {mat.ka, mat.kd, mat.ks})
+      for (int k = 0; k < 3; ++k)
+        if (!(c[k] >= 0.0f && c[k] <= 1e3f)) fail("material coefficient outside [0, 1e3]", -1, c[k]);
+    if (!(mat.shininess >= 0.0f && mat.shininess <= 1e4f)) fail("shininess outside [0, 1e4]", -1, mat.shininess);
+  }
+}
+
+inline constexpr Shading kAllModes[] = {Shading::mask, Shading::flat, Shading::gouraud, Shading::phong};
+
+// Known bug 1 (docs/robustness.md, "Found"; in src/pipeline, not owned by
+// the fuzzing work): when a triangle's vertices span ~1e7 times the near
+// distance, clipping in float can put a clipped vertex at w <= 0 or far
+// outside the guard band, and to_screen then casts NaN/Inf or a value beyond
+// int32 to int (undefined behaviour; the triangle vanishes or is garbage).
+// True if `scene` at this size has such a triangle. The fuzzers skip those
+// inputs instead of stopping at the same bug again, so everything else keeps
+// being fuzzed; the crashers are in tests/fuzz/known_bugs/. Delete this
+// check (and its callers' `if`) when the bug is fixed.
+//
+// It runs the pipeline's own transform and clipper (the same float
+// operations as Renderer) and tests each clipped vertex the way to_screen
+// will use it.
+inline bool hits_known_clip_bug(const Scene& scene, int width, int height) {
+  const Viewport vp(width, height);
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 mvp = (scene.camera.projection(aspect) * scene.camera.view()) * scene.model;
+  const Mesh& m = scene.mesh;
+  // The guard band plus 1%: where a correctly clipped vertex can land.
+  const double max_x = 1.01 * (width + 2.0 * kGuardBandPixels), max_y = 1.01 * (height + 2.0 * kGuardBandPixels);
+  const auto bad = [&](const glm::vec4& c) {
+    if (!(c.w > 0.0f) || !std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) return true;
+    const double xs = (double(c.x) / c.w * 0.5 + 0.5) * width, ys = (0.5 - double(c.y) / c.w * 0.5) * height;
+    return !(std::abs(xs - 0.5 * width) <= max_x && std::abs(ys - 0.5 * height) <= max_y);
+  };
+  for (const glm::uvec3& t : m.triangles) {
+    if (t.x >= m.positions.size() || t.y >= m.positions.size() || t.z >= m.positions.size()) continue;
+    glm::vec4 v[3];
+    std::uint8_t all = 0xff, any = 0;
+    for (int k = 0; k < 3; ++k) {
+      v[k] = mvp * glm::vec4(m.positions[t[k]], 1.0f);
+      const std::uint8_t code = compute_outcode(v[k], vp);
+      all &= code;
+      any |= code;
+    }
+    if ((any & kInvalid) || (all & kFrustumBits)) continue;  // dropped before clipping
+    if ((any & kClipBits) == 0) {
+      for (const glm::vec4& c : v)
+        if (bad(c)) return true;
+      continue;
+    }
+    ClipPolygon poly;
+    clip_triangle(v, static_cast<std::uint8_t>(any & kClipBits), vp, poly);
+    for (int k = 0; k < poly.count; ++k)
+      if (bad(poly.pos[k])) return true;
+  }
+  return false;
+}
+
+}  // namespace shadelab::fuzz

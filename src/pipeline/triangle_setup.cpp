@@ -269,6 +269,16 @@ void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tr
       ClipPolygon poly;
       clip_triangle(v, static_cast<std::uint8_t>((oc0 | oc1 | oc2) & kClipBits), in.viewport, poly);
       ScreenVertex sp[kMaxClipVertices];
+      // Clipping leaves w >= near > 0 in exact arithmetic; a rounding-level
+      // w (or a non-finite or far out-of-band vertex) from a degenerate
+      // triangle would overflow 1/w or the fixed-point conversion: drop it.
+      bool usable = true;
+      for (int k = 0; k < poly.count && usable; ++k) {
+        const glm::vec4& c = poly.pos[k];
+        usable = c.w >= 1e-12f && std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
+                 std::fabs(c.x) <= 2.0f * in.viewport.guard_x * c.w && std::fabs(c.y) <= 2.0f * in.viewport.guard_y * c.w;
+      }
+      if (!usable) poly.count = 0;
       for (int k = 0; k < poly.count; ++k) sp[k] = to_screen(poly.pos[k], in.viewport);
       for (int k = 1; k + 1 < poly.count; ++k) {  // the clipped polygon is convex: fan from vertex 0
         ScreenVertex s[3] = {sp[0], sp[k], sp[k + 1]};

@@ -35,4 +35,35 @@ add_custom_target(update-goldens
 
 if(SHADELAB_FUZZ)
   add_subdirectory(fuzz)
+else()
+  # Without libFuzzer: each fuzz target with a plain main() that replays its
+  # seed corpus and saved crashers (tests/fuzz/regressions/) once.
+  # fuzz_raster needs FuzzedDataProvider.h (Debian: libclang-rt-14-dev).
+  find_path(SHADELAB_FUZZED_DATA_PROVIDER fuzzer/FuzzedDataProvider.h
+            PATHS /usr/lib/llvm-16/lib/clang/16/include /usr/lib/llvm-15/lib/clang/15.0.6/include
+                  /usr/lib/llvm-14/lib/clang/14.0.6/include /usr/lib/llvm-14/lib/clang/14/include
+            NO_DEFAULT_PATH)
+  foreach(name fuzz_obj fuzz_scene_json fuzz_raster)
+    set(dirs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+      list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+    endif()
+    if(name STREQUAL "fuzz_raster" AND NOT SHADELAB_FUZZED_DATA_PROVIDER)
+      message(STATUS "fuzzer/FuzzedDataProvider.h not found (apt install libclang-rt-14-dev): FuzzReplay.fuzz_raster will skip")
+      add_test(NAME FuzzReplay.${name} COMMAND sh -c "echo 'SKIPPED: FuzzedDataProvider.h not found at configure time (libclang-rt-14-dev)'; exit 77")
+      set_tests_properties(FuzzReplay.${name} PROPERTIES SKIP_RETURN_CODE 77)
+      continue()
+    endif()
+    add_executable(${name}_replay fuzz/${name}.cpp fuzz/replay_main.cpp)
+    target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    if(name STREQUAL "fuzz_raster")
+      # Only this header, not clang's include folder (its stddef.h breaks g++).
+      configure_file(${SHADELAB_FUZZED_DATA_PROVIDER}/fuzzer/FuzzedDataProvider.h
+                     ${CMAKE_CURRENT_BINARY_DIR}/fdp/fuzzer/FuzzedDataProvider.h COPYONLY)
+      target_include_directories(${name}_replay SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/fdp)
+    endif()
+    target_link_libraries(${name}_replay PRIVATE shadelab::core shadelab_flags OpenMP::OpenMP_CXX)
+    add_test(NAME FuzzReplay.${name} COMMAND ${name}_replay ${dirs})
+    set_tests_properties(FuzzReplay.${name} PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

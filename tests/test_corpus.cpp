@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -229,7 +230,7 @@ TEST(CorpusTable, EveryCorpusFileIsUsed) {
   for (const auto& e : fs::recursive_directory_iterator(kCorpus)) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), kCorpus).string();
-    if (rel == "cases.json" || rel == "README.md" || rel == "run_cli.h" || rel.rfind("known_bugs/", 0) == 0) continue;
+    if (rel == "cases.json" || rel == "README.md" || rel == "run_cli.h" || rel.rfind("clipping/", 0) == 0) continue;
     // Files of an MTL case folder are reached through its model.obj.
     const bool used = table.find("{c}/" + rel) != std::string::npos || table.find("\"" + rel + "\"") != std::string::npos ||
                       (rel.rfind("mtl/", 0) == 0 &&
@@ -240,18 +241,21 @@ TEST(CorpusTable, EveryCorpusFileIsUsed) {
 }
 
 // ---------------------------------------------------------------------------
-// Known bugs in code this suite does not own (docs/robustness.md, "Found"):
-// each test is the regression test for the fix, skipped until then. Run
-// them anyway with SHADELAB_RUN_KNOWN_BUGS=1.
+// Near-plane clipping of a triangle whose far vertex is many orders of
+// magnitude beyond the near distance (fuzz_raster's first finding: in float
+// the clipped vertex landed at w = 0 and to_screen cast NaN to int; in a
+// release build the triangle vanished). Fixed by clipping in double and
+// dropping rounding-level pieces (src/pipeline, d16dbe0 and before).
 
-// Pixels a render of tests/corpus/known_bugs/<obj> covers, looking down -Z from the origin.
-std::size_t covered_pixels(const std::string& obj, const std::string& far, std::string* output) {
-  const fs::path dir = fs::temp_directory_path() / ("shadelab-knownbug-" + std::to_string(::getpid()));
+// Pixels covered when rendering tests/corpus/clipping/<obj> (or `text`)
+// looking down -Z from the origin, near 0.1.
+std::size_t covered_pixels(const std::string& obj_text, const std::string& far, std::string* output) {
+  const fs::path dir = fs::temp_directory_path() / ("shadelab-clip-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string cov = (dir / "cov.png").string();
-  const CliResult r = run_cli({"render", (kCorpus / "known_bugs" / obj).string(), "--eye", "0,0,0", "--target", "0,0,-1",
-                               "--near", "0.1", "--far", far, "--size", "64x48", "-o", (dir / "c.pfm").string(),
-                               "--coverage", cov});
+  const std::string obj = (dir / "t.obj").string(), cov = (dir / "cov.png").string();
+  std::ofstream(obj) << obj_text;
+  const CliResult r = run_cli({"render", obj, "--eye", "0,0,0", "--target", "0,0,-1", "--near", "0.1", "--far", far,
+                               "--size", "64x48", "-o", (dir / "c.pfm").string(), "--coverage", cov});
   *output = r.describe();
   std::size_t covered = 0;
   if (r.exit_code == 0)
@@ -260,21 +264,50 @@ std::size_t covered_pixels(const std::string& obj, const std::string& far, std::
   return covered;
 }
 
-// The triangle covers the bottom third of the 64x48 image: rows 32..47.
-TEST(KnownBugs, ControlTriangleThroughTheNearPlaneIsDrawn) {
+// The triangle covers the bottom third of the 64x48 image (rows 32..47)
+// wherever its far vertex is, up to the loader's 1e15.
+TEST(NearClipping, TriangleWithAFarVertexIsDrawnWhateverTheDistance) {
+  const std::string control = read_file(kCorpus / "clipping" / "clip_far_vertex_control.obj");
+  const std::string far = read_file(kCorpus / "clipping" / "clip_far_vertex.obj");
+  ASSERT_NE(far.find("v 0 0 -1e7"), std::string::npos);
   std::string out;
-  EXPECT_EQ(covered_pixels("clip_far_vertex_control.obj", "2e5", &out), 1024u) << out;
+  EXPECT_EQ(covered_pixels(control, "2e5", &out), 1024u) << out;
   EXPECT_EQ(out.find("runtime error"), std::string::npos) << out;
+  EXPECT_EQ(covered_pixels(far, "2e7", &out), 1024u) << out;
+  EXPECT_EQ(out.find("runtime error"), std::string::npos) << out;
+  for (const char* e : {"1e10", "1e13", "1e15"}) {
+    SCOPED_TRACE(e);
+    const std::string text = "v 0 0 -" + std::string(e) + "\nv -1 0.5 1\nv 1 0.5 1\nf 1 2 3\n";
+    EXPECT_EQ(covered_pixels(text, "2" + std::string(e), &out), 1024u) << out;
+    EXPECT_EQ(out.find("runtime error"), std::string::npos) << out;
+  }
 }
 
-TEST(KnownBugs, TriangleWithAVertexFarBeyondTheNearPlaneIsDrawn) {
-  if (!std::getenv("SHADELAB_RUN_KNOWN_BUGS"))
-    GTEST_SKIP() << "known bug: near-plane clipping in float loses the vertex when one vertex is ~1e7 x near away "
-                    "(src/pipeline/clipper.cpp, to_screen casts NaN to int); the triangle vanishes. See the report / "
-                    "docs/robustness.md bug 1.";
-  std::string out;
-  EXPECT_EQ(covered_pixels("clip_far_vertex.obj", "2e7", &out), 1024u) << out;
-  EXPECT_EQ(out.find("runtime error"), std::string::npos) << out;
+// ---------------------------------------------------------------------------
+// Thread counts: libgomp keeps per-thread start data on the stack and
+// segfaulted from ~100,000 threads (`convergence --threads 100000`, found
+// by probing). Every command with the flag refuses it as a usage error, and
+// the Renderer itself refuses it (RenderSettings::threads <= kMaxThreads).
+TEST(Threads, HugeThreadCountIsAUsageErrorInEveryCommand) {
+  const fs::path dir = fs::temp_directory_path() / ("shadelab-threads-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "x").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"render", "--size", "8x8", "-o", out + ".png", "--threads", "100000"},
+      {"convergence", "--levels", "8", "--size", "8x8", "--threads", "100000"},
+      {"study", "grazing", "--out", out, "--threads", "100000"},
+      {"bench", "--quick", "--out", out, "--threads", "100000"},
+      {"compare", "--shape", "sphere:0,0,0,1", "-o", out + ".svg", "--threads", "100000"},
+  };
+  for (const auto& args : commands) {
+    SCOPED_TRACE(args[0]);
+    const CliResult r = run_cli(args, 30.0);
+    EXPECT_EQ(r.signal, 0) << r.describe();
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_NE(r.output.find("--threads: must be in [0, 1024], got 100000"), std::string::npos) << r.describe();
+  }
+  EXPECT_FALSE(fs::exists(out + ".png"));
+  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -286,58 +319,62 @@ const char* const kExpectedWarnings[][2] = {
     {"spider.obj", "spider.obj:1560: normal (vn) has zero length"},
 };
 
-std::vector<std::string> shared_models() {
-  std::vector<std::string> out;
+// (model, mode) pairs, one test each (a big model under ASan takes ~20 s a mode).
+using ModelMode = std::pair<std::string, std::string>;
+
+std::vector<ModelMode> shared_models() {
+  std::vector<std::string> models;
   std::error_code ec;
   const fs::path root(SHADELAB_SHARED_MODELS);
   if (fs::is_directory(root, ec))
     for (const auto& e : fs::recursive_directory_iterator(root, ec))
-      if (e.path().extension() == ".obj") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  if (out.empty()) out.push_back("");  // one test that skips loudly
+      if (e.path().extension() == ".obj") models.push_back(e.path().string());
+  std::sort(models.begin(), models.end());
+  std::vector<ModelMode> out;
+  for (const auto& m : models)
+    for (const char* mode : {"mask", "flat", "gouraud", "phong"}) out.emplace_back(m, mode);
+  if (out.empty()) out.emplace_back("", "");  // one test that skips loudly
   return out;
 }
 
-class RealModelCli : public ::testing::TestWithParam<std::string> {};
+class RealModelCli : public ::testing::TestWithParam<ModelMode> {};
 
-TEST_P(RealModelCli, EveryModeRendersWithOnlyExpectedWarnings) {
-  const std::string model = GetParam();
+TEST_P(RealModelCli, RendersWithOnlyExpectedWarnings) {
+  const auto& [model, mode] = GetParam();
   if (model.empty()) GTEST_SKIP() << "SKIPPED: " << SHADELAB_SHARED_MODELS << " not found; real models not tested";
   const fs::path dir = fs::temp_directory_path() / ("shadelab-realcli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string name = fs::path(model).filename().string();
-  for (const char* mode : {"mask", "flat", "gouraud", "phong"}) {
-    SCOPED_TRACE(std::string(mode));
-    const std::string color = (dir / "c.pfm").string(), depth = (dir / "depth.pfm").string(),
-                      cov = (dir / "cov.png").string();
-    const CliResult r =
-        run_cli({"render", model, "--mode", mode, "--size", "96x72", "-o", color, "--depth", depth, "--coverage", cov}, 30.0);
-    ASSERT_EQ(r.exit_code, 0) << r.describe();
-    std::string expected;
-    for (const auto& [file, warning] : kExpectedWarnings)
-      if (name == file) expected = warning;
-    std::size_t pos = 0, count = 0;
-    while ((pos = r.output.find("shadelab: warning:", pos)) != std::string::npos) {
-      const std::string line = r.output.substr(pos, r.output.find('\n', pos) - pos);
-      EXPECT_TRUE(!expected.empty() && line.find(expected) != std::string::npos) << "unexpected: " << line;
-      ++count, ++pos;
-    }
-    if (!expected.empty()) {
-      EXPECT_EQ(count, 1u) << "the documented warning is gone or repeated: " << expected;
-    }
-    check_output_file(color);
-    check_output_file(depth);
-    const shadelab::Image c = shadelab::read_image(cov);
-    std::size_t covered = 0;
-    for (const glm::vec3& px : c.rgb) covered += px.r > 0.5f;
-    EXPECT_GT(covered, c.rgb.size() / 50) << "the framed model covers almost nothing";
+  const std::string color = (dir / "c.pfm").string(), depth = (dir / "depth.pfm").string(), cov = (dir / "cov.png").string();
+  const CliResult r =
+      run_cli({"render", model, "--mode", mode, "--size", "96x72", "-o", color, "--depth", depth, "--coverage", cov}, 100.0);
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  std::string expected;
+  for (const auto& [file, warning] : kExpectedWarnings)
+    if (name == file) expected = warning;
+  std::size_t pos = 0, count = 0;
+  while ((pos = r.output.find("shadelab: warning:", pos)) != std::string::npos) {
+    const std::string line = r.output.substr(pos, r.output.find('\n', pos) - pos);
+    EXPECT_TRUE(!expected.empty() && line.find(expected) != std::string::npos) << "unexpected: " << line;
+    ++count, ++pos;
   }
+  if (!expected.empty()) {
+    EXPECT_EQ(count, 1u) << "the documented warning is gone or repeated: " << expected;
+  }
+  for (const char* marker : {"runtime error:", "AddressSanitizer", "LeakSanitizer"})
+    EXPECT_EQ(r.output.find(marker), std::string::npos) << marker;
+  check_output_file(color);
+  check_output_file(depth);
+  const shadelab::Image c = shadelab::read_image(cov);
+  std::size_t covered = 0;
+  for (const glm::vec3& px : c.rgb) covered += px.r > 0.5f;
+  EXPECT_GT(covered, c.rgb.size() / 50) << "the framed model covers almost nothing";
   fs::remove_all(dir);
 }
 
-std::string model_name(const ::testing::TestParamInfo<std::string>& info) {
-  if (info.param.empty()) return "absent";
-  std::string n = fs::path(info.param).stem().string();
+std::string model_name(const ::testing::TestParamInfo<ModelMode>& info) {
+  if (info.param.first.empty()) return "absent";
+  std::string n = fs::path(info.param.first).stem().string() + "_" + info.param.second;
   for (char& ch : n)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
   return n;

@@ -14,7 +14,10 @@
 
 #include "corpus/run_cli.h"
 #include "shadelab/image_io.h"
+#include "shadelab/generators.h"
 #include "shadelab/limits.h"
+#include "shadelab/render.h"
+#include "shadelab/scene.h"
 
 namespace fs = std::filesystem;
 using shadelab::testing::CliResult;
@@ -201,3 +204,19 @@ TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
 }
 
 }  // namespace
+
+// The library refuses a thread count OpenMP cannot start (the CLI flags check
+// it first; this is for API users).
+TEST(Limits, RendererRefusesThreadCountsOutOfRange) {
+  shadelab::Scene scene;
+  scene.mesh = shadelab::make_uv_sphere(glm::vec3(0.0f), 1.0f, 8, 4);
+  scene.camera.eye = glm::vec3(0.0f, 0.0f, 3.0f);
+  for (const int threads : {-1, shadelab::kMaxThreads + 1, 100000}) {
+    shadelab::RenderSettings s;
+    s.width = 8, s.height = 8, s.threads = threads;
+    EXPECT_THROW(shadelab::render(scene, s), std::invalid_argument) << threads;
+  }
+  shadelab::RenderSettings ok;
+  ok.width = 8, ok.height = 8, ok.threads = 3;
+  EXPECT_NO_THROW(shadelab::render(scene, ok));
+}

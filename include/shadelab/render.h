@@ -31,6 +31,10 @@ struct Terms {
   bool specular = true;  // sum_j I_j k_s max(n.h_j, 0)^m
 };
 
+// RenderSettings::threads above this is refused (OpenMP runtimes keep per-
+// thread data on the stack; ~1e5 threads overflow it).
+inline constexpr int kMaxThreads = 1024;
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
@@ -38,7 +42,7 @@ struct RenderSettings {
   std::string lighting = "blinn-phong";  // an illumination model name, see illumination.h
   Terms terms;
   bool cull_back_faces = false;  // off by default, as in OpenGL
-  int threads = 0;               // 0 = all hardware threads
+  int threads = 0;               // 0 = all hardware threads, at most kMaxThreads
   int tile_size = 64;            // pixels per tile side; changes speed, never the image
 
   // Teaching switches: both default to the correct behaviour.

@@ -134,7 +134,7 @@ int run(const Args& a) {
   if (a.warmup) c.warmup = *a.warmup;
   if (a.highlight_threshold) c.highlight_threshold = *a.highlight_threshold;
   c.threads = a.threads;
-  if (a.threads < 0 || a.threads > 1024) throw UsageError("--threads must be in [0, 1024] (0 = all)");
+  check_threads_flag(a.threads);
   if (!(c.highlight_threshold >= 0 && c.highlight_threshold < 1))
     throw UsageError("--highlight-threshold must be in [0, 1)");
   if (!(a.target_rmse > 0) || !std::isfinite(a.target_rmse)) throw UsageError("--target-rmse must be > 0");

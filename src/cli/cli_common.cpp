@@ -5,6 +5,7 @@
 
 #include "core/suggest.h"
 #include "shadelab/error.h"
+#include "shadelab/render.h"
 
 namespace shadelab::cli {
 
@@ -33,6 +34,12 @@ int guarded(const std::function<int()>& body) {
 }
 
 void warn(const std::string& message) { std::cerr << "shadelab: warning: " << message << "\n"; }
+
+void check_threads_flag(int threads) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw UsageError("--threads: must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads) +
+                     " (0 = all cores)");
+}
 
 std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
   return closest_match(word, candidates);

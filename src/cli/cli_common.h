@@ -20,6 +20,9 @@ void warn(const std::string& message);  // "shadelab: warning: ..." on stderr
 // The closest of `candidates` to `word` (edit distance), or "" if none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
+// A --threads value: UsageError unless in [0, kMaxThreads] (0 = all cores).
+void check_threads_flag(int threads);
+
 // The text appended to every --help: exit codes.
 extern const char* const kExitCodesHelp;
 

@@ -146,7 +146,7 @@ int run(const Args& a) {
   if (a.ssaa < 1 || a.ssaa > 8) throw UsageError("--ssaa must be in [1, 8]");
   if (a.heatmap_scale && !(*a.heatmap_scale > 0 && std::isfinite(*a.heatmap_scale)))
     throw UsageError("--heatmap-scale must be a finite number > 0");
-  if (a.threads < 0 || a.threads > 1024) throw UsageError("--threads must be in [0, 1024] (0 = all)");
+  check_threads_flag(a.threads);
   for (const std::string& m : a.models) {
     std::error_code ec;
     if (std::filesystem::exists(a.output, ec) && std::filesystem::equivalent(a.output, m, ec))

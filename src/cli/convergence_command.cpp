@@ -21,6 +21,7 @@ struct Args {
 };
 
 int run(const Args& a) {
+  check_threads_flag(a.threads);
   const AnalyticShape shape = parse_shape(a.shape);
   std::vector<int> levels;
   for (float v : parse_float_list(a.levels, "--levels")) {

@@ -51,7 +51,6 @@ struct RenderArgs {
 
 // The most threads --threads accepts: libgomp keeps per-thread start data on
 // the stack, and ~100,000 threads overflow it (a segfault, not an error).
-constexpr std::uint64_t kMaxThreads = 1024;
 // The image writers take at most this many pixels (16384 x 16384).
 constexpr std::uint64_t kMaxWritablePixels = 1ull << 28;
 // --max-file-mb / --max-memory-mb: at most 2^40 MiB, so bytes fit in 64 bits.
@@ -88,7 +87,7 @@ void parse_numbers(RenderArgs& a) {
   a.far = float_flag(t.far, "--far");
   a.shininess = float_flag(t.shininess, "--shininess");
   a.crease = float_flag(t.crease, "--crease-angle");
-  if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, kMaxThreads));
+  if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, static_cast<std::uint64_t>(kMaxThreads)));
   if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
   if (!t.tile.empty()) a.tile = static_cast<int>(count_flag(t.tile, "--tile-size", 4, 1024));
   Limits& l = a.limits;

@@ -47,6 +47,7 @@ int run(const Args& a) {
     print_list();
     return kExitOk;
   }
+  check_threads_flag(a.threads);
   if (a.name.empty()) throw UsageError("name a study (shadelab study --list) or pass --list");
   const std::vector<std::string> names = selected(a.name);
   make_dir(a.out);

@@ -34,6 +34,9 @@ void validate(const RenderSettings& s, const Scene& scene) {
   if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
     throw std::invalid_argument("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                                 " out of range [1, " + std::to_string(kMaxImageSide) + "]");
+  // libgomp keeps per-thread start data on the stack: ~1e5 threads overflow it.
+  if (s.threads < 0 || s.threads > kMaxThreads)
+    throw std::invalid_argument("threads must be in [0, " + std::to_string(kMaxThreads) + "] (0 = all)");
   if (s.tile_size < 4 || s.tile_size > 1024) throw std::invalid_argument("tile size must be in [4, 1024]");
   if (!find_illumination(s.lighting)) throw std::invalid_argument("unknown illumination model '" + s.lighting + "'");
   const Mesh& m = scene.mesh;

@@ -2,6 +2,7 @@
 
 #include <glm/common.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <type_traits>
 
@@ -251,7 +252,11 @@ std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Fram
     const std::size_t row = static_cast<std::size_t>(ty) * w;
     const std::size_t f0 = frame.index(tile.x0, tile.y0 + ty);
     const std::uint32_t* __restrict vis = tile.vis.data() + row;
-    std::memcpy(frame.depth.data() + f0, tile.depth.data() + row, w * sizeof(float));
+    // Depth passes only below the cleared 1; the plane can round a hair
+    // below 0 near a vertex at the near plane (-6e-8 seen): keep [0, 1].
+    const float* __restrict tdep = tile.depth.data() + row;
+    float* __restrict fdep = frame.depth.data() + f0;
+    for (std::size_t tx = 0; tx < w; ++tx) fdep[tx] = std::max(tdep[tx], 0.0f);
     std::uint8_t* __restrict cov = frame.coverage.data() + f0;
     float* __restrict col = &frame.color[f0].x;  // glm::vec3 is three packed floats
     std::uint32_t any = 0;

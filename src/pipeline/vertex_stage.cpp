@@ -25,7 +25,11 @@ std::uint8_t compute_outcode(const glm::vec4& c, const Viewport& vp) {
   if (c.x > c.w) code |= kRight;
   if (c.y < -c.w) code |= kBottom;
   if (c.y > c.w) code |= kTop;
-  if (c.z < -c.w) code |= kNear;  // also catches w <= 0 for any point in front of the near plane
+  // Also catches w <= 0 for any point in front of the near plane. The second
+  // test is for rounding: a vertex at the eye with a tiny near distance can
+  // come out as (0, 0, 0, 0), on the plane; in front of the near plane w is
+  // at least `near`, so w <= 0 is always outside (fuzz_raster finding).
+  if (c.z < -c.w || !(c.w > 0.0f)) code |= kNear;
   if (c.z > c.w) code |= kFar;
   if (std::fabs(c.x) > vp.guard_x * c.w || std::fabs(c.y) > vp.guard_y * c.w) code |= kGuard;
   return code;
@@ -38,7 +42,9 @@ ScreenVertex to_screen(const glm::vec4& c, const Viewport& vp) {
   ScreenVertex s;
   s.x = static_cast<std::int32_t>(std::floor(xs * static_cast<float>(kSubpixel) + 0.5f));
   s.y = static_cast<std::int32_t>(std::floor(ys * static_cast<float>(kSubpixel) + 0.5f));
-  s.z = c.z * q * 0.5f + 0.5f;
+  // In [0, 1] for any point between the planes; clamped because near-clipped
+  // vertices of ~1e30-sized triangles can land one rounding outside.
+  s.z = std::clamp(c.z * q * 0.5f + 0.5f, 0.0f, 1.0f);
   s.q = q;
   return s;
 }

@@ -5,11 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include <glm/mat4x4.hpp>
-
-#include "pipeline/clipper.h"
-#include "pipeline/vertex_stage.h"
-#include "pipeline/viewport.h"
 #include "shadelab/frame.h"
 #include "shadelab/mesh.h"
 #include "shadelab/render.h"
@@ -35,6 +30,8 @@ inline void check_frame(const Frame& f, int width, int height, const glm::vec3& 
       if (v < -1e-3f || v > 1.001f) fail("color outside [0,1]", static_cast<long>(i), v);
     }
     const float d = f.depth[i];
+    // Exactly [0, 1]: near-clipped pieces of ~1e38-sized triangles used to
+    // get -6e-8 (tests/fuzz/regressions/fuzz_raster/near_clip_*).
     if (!(d >= 0.0f && d <= 1.0f)) fail("depth outside [0,1] (or NaN)", static_cast<long>(i), d);
     if (f.coverage[i] > 1) fail("coverage is not 0 or 1", static_cast<long>(i), f.coverage[i]);
     if (!f.coverage[i]) {
@@ -72,54 +69,5 @@ inline void check_mesh(const Mesh& m) {
 }
 
 inline constexpr Shading kAllModes[] = {Shading::mask, Shading::flat, Shading::gouraud, Shading::phong};
-
-// Known bug 1 (docs/robustness.md, "Found"; in src/pipeline, not owned by
-// the fuzzing work): when a triangle's vertices span ~1e7 times the near
-// distance, clipping in float can put a clipped vertex at w <= 0 or far
-// outside the guard band, and to_screen then casts NaN/Inf or a value beyond
-// int32 to int (undefined behaviour; the triangle vanishes or is garbage).
-// True if `scene` at this size has such a triangle. The fuzzers skip those
-// inputs instead of stopping at the same bug again, so everything else keeps
-// being fuzzed; the crashers are in tests/fuzz/known_bugs/. Delete this
-// check (and its callers' `if`) when the bug is fixed.
-//
-// It runs the pipeline's own transform and clipper (the same float
-// operations as Renderer) and tests each clipped vertex the way to_screen
-// will use it.
-inline bool hits_known_clip_bug(const Scene& scene, int width, int height) {
-  const Viewport vp(width, height);
-  const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  const glm::mat4 mvp = (scene.camera.projection(aspect) * scene.camera.view()) * scene.model;
-  const Mesh& m = scene.mesh;
-  // The guard band plus 1%: where a correctly clipped vertex can land.
-  const double max_x = 1.01 * (width + 2.0 * kGuardBandPixels), max_y = 1.01 * (height + 2.0 * kGuardBandPixels);
-  const auto bad = [&](const glm::vec4& c) {
-    if (!(c.w > 0.0f) || !std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) return true;
-    const double xs = (double(c.x) / c.w * 0.5 + 0.5) * width, ys = (0.5 - double(c.y) / c.w * 0.5) * height;
-    return !(std::abs(xs - 0.5 * width) <= max_x && std::abs(ys - 0.5 * height) <= max_y);
-  };
-  for (const glm::uvec3& t : m.triangles) {
-    if (t.x >= m.positions.size() || t.y >= m.positions.size() || t.z >= m.positions.size()) continue;
-    glm::vec4 v[3];
-    std::uint8_t all = 0xff, any = 0;
-    for (int k = 0; k < 3; ++k) {
-      v[k] = mvp * glm::vec4(m.positions[t[k]], 1.0f);
-      const std::uint8_t code = compute_outcode(v[k], vp);
-      all &= code;
-      any |= code;
-    }
-    if ((any & kInvalid) || (all & kFrustumBits)) continue;  // dropped before clipping
-    if ((any & kClipBits) == 0) {
-      for (const glm::vec4& c : v)
-        if (bad(c)) return true;
-      continue;
-    }
-    ClipPolygon poly;
-    clip_triangle(v, static_cast<std::uint8_t>(any & kClipBits), vp, poly);
-    for (int k = 0; k < poly.count; ++k)
-      if (bad(poly.pos[k])) return true;
-  }
-  return false;
-}
 
 }  // namespace shadelab::fuzz

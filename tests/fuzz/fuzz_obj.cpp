@@ -106,7 +106,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   scene.lights = default_lights(scene.camera, bounds);
-  if (fuzz::hits_known_clip_bug(scene, 32, 32)) return 0;  // known bug 1, see fuzz_check.h
   Renderer renderer;  // reused across the modes, as --frames reuses it
   for (Shading mode : fuzz::kAllModes) {
     RenderSettings s;

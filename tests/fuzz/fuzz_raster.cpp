@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -107,6 +109,46 @@ shadelab::Light make_light(FuzzedDataProvider& p) {
   }
 }
 
+// SHADELAB_FUZZ_DUMP=1: print the decoded scene (to triage a crasher).
+void dump(const shadelab::Scene& sc, const shadelab::RenderSettings& s) {
+  using namespace shadelab;
+  auto v = [](vec3 a) {
+    static char b[4][96];
+    static int i = 0;
+    i = (i + 1) % 4;
+    std::snprintf(b[i], sizeof b[i], "(%.9g, %.9g, %.9g)", a.x, a.y, a.z);
+    return b[i];
+  };
+  const Mesh& m = sc.mesh;
+  std::fprintf(stderr, "%zu positions, %zu triangles, %zu materials\n", m.positions.size(), m.triangles.size(),
+               m.materials.size());
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    std::fprintf(stderr, "  v%zu %s n %s mat %u\n", i, v(m.positions[i]), v(m.normals[i]),
+                 m.vertex_material.empty() ? 0u : m.vertex_material[i]);
+  for (const auto& t : m.triangles) std::fprintf(stderr, "  f %u %u %u\n", t.x, t.y, t.z);
+  for (const Material& mat : m.materials)
+    std::fprintf(stderr, "  material ka %s kd %s ks %s m %.9g\n", v(mat.ka), v(mat.kd), v(mat.ks), mat.shininess);
+  const Camera& c = sc.camera;
+  std::fprintf(stderr, "camera eye %s target %s up %s fov %.9g near %.9g far %.9g\n", v(c.eye), v(c.target), v(c.up),
+               c.fov_y_deg, c.near, c.far);
+  for (int r = 0; r < 4; ++r)
+    std::fprintf(stderr, "model row %d: %.9g %.9g %.9g %.9g\n", r, sc.model[0][r], sc.model[1][r], sc.model[2][r], sc.model[3][r]);
+  for (const Light& l : sc.lights) {
+    if (auto* d = std::get_if<DirectionalLight>(&l)) std::fprintf(stderr, "  dir %s color %s\n", v(d->direction), v(d->color));
+    if (auto* p = std::get_if<PointLight>(&l))
+      std::fprintf(stderr, "  point %s color %s att %s\n", v(p->position), v(p->color), v(p->attenuation));
+    if (auto* p = std::get_if<SpotLight>(&l))
+      std::fprintf(stderr, "  spot %s axis %s color %s cutoff %.9g exp %.9g att %s\n", v(p->position), v(p->axis), v(p->color),
+                   p->cutoff_deg, p->exponent, v(p->attenuation));
+    if (auto* a = std::get_if<AreaLight>(&l))
+      std::fprintf(stderr, "  area %s u %s v %s color %s %dx%d\n", v(a->center), v(a->u), v(a->v), v(a->color), a->samples_u,
+                   a->samples_v);
+  }
+  std::fprintf(stderr, "ambient %s background %s size %dx%d lighting %s terms %d%d%d cull %d persp %d renorm %d tile %d\n",
+               v(sc.ambient), v(sc.background), s.width, s.height, s.lighting.c_str(), s.terms.ambient, s.terms.diffuse,
+               s.terms.specular, s.cull_back_faces, s.perspective_correct, s.renormalize, s.tile_size);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -197,7 +239,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.renormalize = !p.ConsumeBool();
   s.tile_size = p.PickValueInArray({4, 8, 16, 64});
   s.threads = 1;
-  if (fuzz::hits_known_clip_bug(scene, s.width, s.height)) return 0;  // known bug 1, see fuzz_check.h
+  if (const char* only = std::getenv("SHADELAB_FUZZ_TRI")) {  // triage: keep one triangle
+    const std::size_t k = std::strtoul(only, nullptr, 10);
+    if (k >= m.triangles.size()) return 0;
+    m.triangles = {m.triangles[k]};
+  }
+  if (std::getenv("SHADELAB_FUZZ_DUMP")) dump(scene, s);
   Renderer renderer;  // one per input (reproducible), reused across the modes as --frames reuses it
   for (Shading mode : fuzz::kAllModes) {
     s.shading = mode;

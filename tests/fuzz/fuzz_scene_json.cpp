@@ -51,7 +51,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const UsageError&) {
     return 0;
   }
-  if (fuzz::hits_known_clip_bug(rs.scene, rs.settings.width, rs.settings.height)) return 0;  // known bug 1, see fuzz_check.h
   Renderer renderer(rs.settings);  // resolve_scene's settings must be ones the renderer takes
   const Frame& f = renderer.render(rs.scene);
   // The background is the user's color, not clamped; check it only where in range.

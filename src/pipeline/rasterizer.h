@@ -17,8 +17,10 @@
 namespace shadelab {
 
 // One tile's working set, sized tile x tile (plus a lane group of padding),
-// owned by one thread. Row r of the tile starts at index r * w.
-struct TileBuffers {
+// owned by one thread. Row r of the tile starts at index r * w. Aligned to a
+// cache line: the threads' buffers sit side by side in one vector, and
+// `fragments` is written per piece (false sharing cost ~30% at 2 threads).
+struct alignas(64) TileBuffers {
   int x0 = 0, y0 = 0, w = 0, h = 0;     // the tile's pixel rectangle
   std::vector<float> depth;             // window depth, cleared to 1 (glClearDepth default)
   std::vector<std::uint32_t> vis;       // piece_id() of the piece visible at each pixel, 0 = none

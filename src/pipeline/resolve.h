@@ -33,8 +33,9 @@ struct ResolveInput {
   const TriSetup* const* chunk_tris;  // chunk_tris[c] = (*chunks)[c].tris.data()
 };
 
-// Per-thread scratch of the resolve stage, reused across tiles and frames.
-struct ResolveScratch {
+// Per-thread scratch of the resolve stage, reused across tiles and frames;
+// one cache line each, so two threads never write the same line.
+struct alignas(64) ResolveScratch {
   std::vector<std::uint32_t> tile_index;   // visible pixels: index in the tile
   std::vector<std::uint32_t> frame_index;  // and in the frame
 };

@@ -59,7 +59,7 @@ struct TileGrid {
 // stored as compressed rows: tile t's pieces are items[offsets[t] .. offsets[t+1]).
 // A piece is named across chunks by piece_id(chunk, index): at most
 // kChunkTriangles * 7 pieces per chunk (a triangle clipped to a 9-gon gives 7).
-struct SetupChunk {
+struct alignas(64) SetupChunk {  // threads fill neighbouring chunks: keep them on separate cache lines
   std::vector<TriSetup> tris;
   std::vector<ClipRemap> remaps;
   std::vector<std::uint32_t> offsets;

@@ -40,6 +40,7 @@ target_link_libraries(shadelab_core
 add_executable(shadelab
   cli/main.cpp
   cli/cli_common.cpp
+  cli/scene_flags.cpp
   cli/render_command.cpp
   cli/gen_command.cpp
   cli/diff_command.cpp

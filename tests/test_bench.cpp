@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_shell.h"
 #include "shadelab/bench.h"
 #include "shadelab/contact_sheet.h"
 #include "shadelab/error.h"
@@ -23,22 +24,11 @@
 namespace fs = std::filesystem;
 using namespace shadelab;
 
+using shadelab::testing::run_shell;
+using shadelab::testing::ShellRun;
+
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(SHADELAB_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -236,7 +226,7 @@ TEST(BenchCsvJson, RequiredColumnsComeFirstAndJsonHasTheMachine) {
 
 TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
   // The quick preset, shrunk further so the test stays fast.
-  const CliRun r = run_cli("bench --quick --sizes 64x48 --levels 8,16,32 --frames 1 --warmup 0 --threads 1 --model " +
+  const ShellRun r = run_shell("bench --quick --sizes 64x48 --levels 8,16,32 --frames 1 --warmup 0 --threads 1 --model " +
                            model("cube.obj") + " --out " + p("out") + " --chart " + p("chart.svg"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("[ 21/21]"), std::string::npos) << "one progress line per point when stderr is not a terminal";
@@ -286,20 +276,20 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
 }
 
 TEST_F(BenchCli, UsageErrorsExitTwoAndMissingModelsThree) {
-  EXPECT_EQ(run_cli("bench --quick").code, 2) << "--out is required";
-  EXPECT_EQ(run_cli("bench --preset nope --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --preset default --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --modes mask --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --levels 2 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --rigs nope --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --sizes 0x5 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --chart c.pdf --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --frames 0 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --bogus --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --threads 100000 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --target-rmse nan --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --highlight-threshold nan --out " + p("o")).code, 2);
-  EXPECT_EQ(run_cli("bench --quick --model " + p("missing.obj") + " --out " + p("o")).code, 3);
+  EXPECT_EQ(run_shell("bench --quick").code, 2) << "--out is required";
+  EXPECT_EQ(run_shell("bench --preset nope --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --preset default --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --modes mask --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --levels 2 --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --rigs nope --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --sizes 0x5 --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --chart c.pdf --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --frames 0 --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --bogus --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --threads 100000 --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --target-rmse nan --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --highlight-threshold nan --out " + p("o")).code, 2);
+  EXPECT_EQ(run_shell("bench --quick --model " + p("missing.obj") + " --out " + p("o")).code, 3);
   EXPECT_FALSE(fs::exists(p("o")));
 }
 
@@ -382,7 +372,7 @@ TEST(CompareSheet, SvgEmbedsEveryPanelAndEveryCaption) {
 }
 
 TEST_F(CompareCli, ShapeSheetHasModesExactAndHeatmapCaptions) {
-  const CliRun r = run_cli("compare --shape sphere:0,0,0,1 --levels 8 --size 48x36 --threads 1 -o " + p("s.svg"));
+  const ShellRun r = run_shell("compare --shape sphere:0,0,0,1 --levels 8 --size 48x36 --threads 1 -o " + p("s.svg"));
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string svg = slurp(p("s.svg"));
   for (const char* t : {"flat", "Gouraud", "Phong", "L8: 48 triangles", "exact (ray cast)", "|flat - exact|", "|Gouraud - exact|",
@@ -394,7 +384,7 @@ TEST_F(CompareCli, ShapeSheetHasModesExactAndHeatmapCaptions) {
 }
 
 TEST_F(CompareCli, PngSheetWithSsaaAndTermsSequence) {
-  ASSERT_EQ(run_cli("compare " + model("sphere_16x8.obj") + " --terms-sequence --modes phong --ssaa 2 --size 40x30 --threads 1 -o " +
+  ASSERT_EQ(run_shell("compare " + model("sphere_16x8.obj") + " --terms-sequence --modes phong --ssaa 2 --size 40x30 --threads 1 -o " +
                     p("t.png")).code, 0);
   std::ifstream in(p("t.png"), std::ios::binary);
   const std::vector<std::uint8_t> png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -405,23 +395,23 @@ TEST_F(CompareCli, PngSheetWithSsaaAndTermsSequence) {
   const Image im = read_image(p("t.png"));
   EXPECT_GT(im.width, 4 * 40);
   // Same scene via the SVG writer: panels are at --size, not the super-sampled size.
-  ASSERT_EQ(run_cli("compare " + model("sphere_16x8.obj") + " --modes gouraud --ssaa 3 --size 40x30 -o " + p("t.svg")).code, 0);
+  ASSERT_EQ(run_shell("compare " + model("sphere_16x8.obj") + " --modes gouraud --ssaa 3 --size 40x30 -o " + p("t.svg")).code, 0);
   EXPECT_NE(slurp(p("t.svg")).find("width=\"40\" height=\"30\""), std::string::npos);
 }
 
 TEST_F(CompareCli, UsageErrorsExitTwoAndMissingInputThree) {
-  EXPECT_EQ(run_cli("compare -o " + p("a.svg")).code, 2) << "neither model nor shape";
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --shape sphere:0,0,0,1 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --levels 8 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " -o " + p("a.jpg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --modes flat,bogus -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --ssaa 0 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare --shape cone:1 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --eye 1,2 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --shininess nan -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --heatmap-scale nan -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj") + " --threads -3 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_cli("compare " + model("cube.obj")).code, 2) << "-o is required";
-  EXPECT_EQ(run_cli("compare " + p("missing.obj") + " -o " + p("a.svg")).code, 3);
+  EXPECT_EQ(run_shell("compare -o " + p("a.svg")).code, 2) << "neither model nor shape";
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --shape sphere:0,0,0,1 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --levels 8 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " -o " + p("a.jpg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --modes flat,bogus -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --ssaa 0 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare --shape cone:1 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --eye 1,2 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --shininess nan -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --heatmap-scale nan -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --threads -3 -o " + p("a.svg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj")).code, 2) << "-o is required";
+  EXPECT_EQ(run_shell("compare " + p("missing.obj") + " -o " + p("a.svg")).code, 3);
   EXPECT_FALSE(fs::exists(p("a.svg")));
 }

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "hit_counts.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
@@ -15,28 +16,7 @@ using namespace shadelab;
 
 namespace {
 
-// Runs the real vertex stage and setup on `mesh` with an identity camera
-// (positions are given directly in clip space, w = 1), then rasterizes every
-// piece alone into a fresh full-image tile and counts how often each pixel is
-// covered.
-std::vector<int> hit_counts(const Mesh& mesh, int w, int h, glm::mat4 clip_from_object = glm::mat4(1.0f)) {
-  VertexBuffers vb;
-  const Viewport vp(w, h);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), clip_from_object, vp, Shading::mask, nullptr, nullptr, nullptr};
-  run_vertex_stage(vin, vb);
-  TileGrid grid{std::max(w, h), 1, 1};
-  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
-  SetupChunk chunk;
-  setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), 0, chunk);
-  std::vector<int> hits(static_cast<std::size_t>(w * h), 0);
-  TileBuffers tile;
-  for (const TriSetup& t : chunk.tris) {
-    tile.reset(0, 0, w, h, std::max(w, h));
-    rasterize(t, tile);
-    for (int i = 0; i < w * h; ++i) hits[static_cast<std::size_t>(i)] += tile.vis[static_cast<std::size_t>(i)] ? 1 : 0;
-  }
-  return hits;
-}
+using shadelab::testing::hit_counts;
 
 // A grid of (n+1)^2 shared vertices spanning NDC [-s, s]^2 at depth 0, with
 // interior vertices jittered, split into 2 n^2 triangles with random diagonals.

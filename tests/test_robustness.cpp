@@ -12,6 +12,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "hit_counts.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
@@ -283,27 +284,7 @@ TEST(Robustness, GouraudColorsNeverExceedOne) {
 
 namespace {
 
-// As tests/test_raster.cpp: the real vertex stage and setup with positions
-// given in clip space (times `clip_from_object`), every piece rasterized
-// alone into a fresh full-image tile, hits counted per pixel.
-std::vector<int> hit_counts(const Mesh& mesh, int w, int h, glm::mat4 clip_from_object = glm::mat4(1.0f)) {
-  VertexBuffers vb;
-  const Viewport vp(w, h);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), clip_from_object, vp, Shading::mask, nullptr, nullptr, nullptr};
-  run_vertex_stage(vin, vb);
-  TileGrid grid{std::max(w, h), 1, 1};
-  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
-  SetupChunk chunk;
-  setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), 0, chunk);
-  std::vector<int> hits(static_cast<std::size_t>(w * h), 0);
-  TileBuffers tile;
-  for (const TriSetup& t : chunk.tris) {
-    tile.reset(0, 0, w, h, std::max(w, h));
-    rasterize(t, tile);
-    for (int i = 0; i < w * h; ++i) hits[static_cast<std::size_t>(i)] += tile.vis[static_cast<std::size_t>(i)] ? 1 : 0;
-  }
-  return hits;
-}
+using shadelab::testing::hit_counts;
 
 ::testing::AssertionResult all_once(const std::vector<int>& hits, int w) {
   for (std::size_t i = 0; i < hits.size(); ++i)

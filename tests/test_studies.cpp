@@ -12,11 +12,15 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "cli_shell.h"
 #include "shadelab/error.h"
 #include "shadelab/studies.h"
 
 using namespace shadelab;
 namespace fs = std::filesystem;
+
+using shadelab::testing::run_shell;
+using shadelab::testing::ShellRun;
 
 namespace {
 
@@ -154,39 +158,20 @@ TEST(Study, AffineInterpolationIsWorseThanPerspectiveCorrect) {
 
 // ---- the command ------------------------------------------------------------
 
-namespace {
-
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun cli(const std::string& args) {
-  const std::string cmd = std::string(SHADELAB_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-}  // namespace
-
 TEST(StudyCli, ListAndUsageErrors) {
-  const CliRun list = cli("study --list");
+  const ShellRun list = run_shell("study --list");
   EXPECT_EQ(list.code, 0);
   for (const StudyInfo& s : study_list()) EXPECT_NE(list.out.find(s.name), std::string::npos) << s.name;
-  const CliRun typo = cli("study grazeing --out /tmp");
+  const ShellRun typo = run_shell("study grazeing --out /tmp");
   EXPECT_EQ(typo.code, 2);
   EXPECT_NE(typo.out.find("did you mean grazing"), std::string::npos) << typo.out;
-  EXPECT_EQ(cli("study").code, 2);
+  EXPECT_EQ(run_shell("study").code, 2);
 }
 
 TEST(StudyCli, WritesJsonCsvAndFigures) {
   const fs::path dir = fs::temp_directory_path() / ("shadelab_study_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const CliRun r = cli("study normal-length --threads 1 --out " + (dir / "sub").string());
+  const ShellRun r = run_shell("study normal-length --threads 1 --out " + (dir / "sub").string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir / "sub" / "normal-length.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -84,7 +84,8 @@ class Renderer {
 // One-shot convenience.
 Frame render(const Scene& scene, const RenderSettings& settings);
 
-const char* shading_name(Shading s);
+const char* shading_name(Shading s);   // "mask", "flat", "gouraud", "phong" (as the flags spell them)
+const char* shading_title(Shading s);  // "mask", "flat", "Gouraud", "Phong" (for captions and charts)
 bool parse_shading(const std::string& name, Shading& out);
 
 }  // namespace shadelab

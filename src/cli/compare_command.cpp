@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/scene_flags.h"
 #include "core/strict_parse.h"
 #include "shadelab/analytic.h"
 #include "shadelab/contact_sheet.h"
@@ -31,92 +32,11 @@ namespace {
 struct Args {
   std::vector<std::string> models;
   std::string output, scene_file, shape, modes = "flat,gouraud,phong", levels, title;
-  std::string lighting, size, eye, target, up, ia, ka, kd, ks, background;
-  std::optional<float> fov, near, far, shininess;
+  SceneFlags scene;  // camera, lights, material, size, lighting (shared with render)
   std::optional<double> heatmap_scale;
-  std::vector<std::string> lights;
   int threads = 0, ssaa = 1;
-  bool terms_sequence = false, cull = false, no_heatmaps = false;
+  bool terms_sequence = false, no_heatmaps = false;
 };
-
-const char* mode_title(Shading m) {
-  switch (m) {
-    case Shading::flat: return "flat";
-    case Shading::gouraud: return "Gouraud";
-    case Shading::phong: return "Phong";
-    case Shading::mask: return "mask";
-  }
-  return "?";
-}
-
-SceneSpec spec_from_flags(const Args& a) {
-  SceneSpec s;
-  if (!a.eye.empty()) s.eye = parse_vec3(a.eye, "--eye");
-  if (!a.target.empty()) s.target = parse_vec3(a.target, "--target");
-  if (!a.up.empty()) s.up = parse_vec3(a.up, "--up");
-  s.fov_y_deg = a.fov;
-  s.near = a.near;
-  s.far = a.far;
-  if (!a.lights.empty()) {
-    std::vector<Light> lights;
-    for (const auto& l : a.lights) lights.push_back(parse_light(l));
-    s.lights = lights;
-  }
-  if (!a.ia.empty()) s.ambient = parse_vec3(a.ia, "--ia");
-  if (!a.background.empty()) s.background = parse_vec3(a.background, "--background");
-  if (!a.ka.empty()) s.material.has_ka = true, s.material.ka = parse_vec3(a.ka, "--ka");
-  if (!a.kd.empty()) s.material.has_kd = true, s.material.kd = parse_vec3(a.kd, "--kd");
-  if (!a.ks.empty()) s.material.has_ks = true, s.material.ks = parse_vec3(a.ks, "--ks");
-  if (a.shininess) s.material.has_shininess = true, s.material.shininess = *a.shininess;
-  if (!a.size.empty()) {
-    const glm::ivec2 wh = parse_size(a.size);
-    s.width = wh.x, s.height = wh.y;
-  }
-  if (!a.lighting.empty()) {
-    if (!has_illumination_model(a.lighting)) {
-      std::vector<std::string> names;
-      for (const auto& m : illumination_models()) names.push_back(m.name);
-      const std::string hint = closest(a.lighting, names);
-      throw UsageError("unknown --lighting '" + a.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
-    }
-    s.lighting = a.lighting;
-  }
-  if (a.cull) s.cull_back_faces = true;
-  return s;
-}
-
-// As `shadelab render --shape`: frame the camera and default lights on the
-// shape's bounds wherever the flags said nothing.
-void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
-  const float extent = s.kind == AnalyticShape::Kind::plane ? 0.5f * s.size
-                       : s.kind == AnalyticShape::Kind::torus ? s.radius + s.minor_radius
-                                                              : s.radius;
-  Bounds b;
-  b.empty = false;
-  const float height = s.kind == AnalyticShape::Kind::sphere ? extent : s.kind == AnalyticShape::Kind::torus ? s.minor_radius : 0.0f;
-  b.min = s.center - glm::vec3(extent, height, extent);
-  b.max = s.center + glm::vec3(extent, height, extent);
-  const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
-  const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
-  const bool moved = spec.eye || spec.target;
-  if (!spec.eye) spec.eye = framed.eye;
-  if (!spec.target) spec.target = framed.target;
-  // Clipping planes that hold the shape as seen from the actual eye (the
-  // framed camera's planes would clip the shape when the eye is closer).
-  float near = framed.near, far = framed.far;
-  if (moved) {
-    const float r = 0.5f * glm::length(b.max - b.min), d = glm::length(*spec.eye - 0.5f * (b.min + b.max));
-    near = std::max(d - 1.2f * r, 0.01f * r);
-    far = d + 1.2f * r;
-  }
-  if (!spec.near) spec.near = near;
-  if (!spec.far) spec.far = std::max(far, *spec.near * 1.01f);
-  if (!spec.lights) {
-    Camera c = framed;
-    c.eye = *spec.eye, c.target = *spec.target;
-    spec.lights = default_lights(c, b);
-  }
-}
 
 struct Renders {
   Renderer renderer;
@@ -178,8 +98,10 @@ int run(const Args& a) {
 
   SceneSpec base_spec;
   if (!a.scene_file.empty()) base_spec = parse_scene_json(a.scene_file);
-  merge_spec(base_spec, spec_from_flags(a));
-  if (!base_spec.width && a.size.empty()) base_spec.width = 240, base_spec.height = 180;
+  SceneSpec from_flags;
+  apply_scene_flags(a.scene, from_flags);
+  merge_spec(base_spec, from_flags);
+  if (!base_spec.width && a.scene.size.empty()) base_spec.width = 240, base_spec.height = 180;
   RenderSettings base;
   base.threads = a.threads;
 
@@ -220,7 +142,7 @@ int run(const Args& a) {
   ContactSheet sheet;
   const RenderSettings& s0 = subjects.front().resolved.settings;
   std::string mode_list;
-  for (Shading m : modes) mode_list += (mode_list.empty() ? "" : ", ") + std::string(mode_title(m));
+  for (Shading m : modes) mode_list += (mode_list.empty() ? "" : ", ") + std::string(shading_title(m));
   sheet.title = !a.title.empty() ? a.title
                                  : (shape ? shape_to_string(*shape) : subjects.size() == 1 ? subjects.front().label : std::string("models")) +
                                        ": " + (a.terms_sequence ? "ambient, + diffuse, + specular" : mode_list) + " (" +
@@ -257,7 +179,7 @@ int run(const Args& a) {
             rs.shading = st.mask ? Shading::mask : m;
             rs.terms = st.terms;
             const std::string which = subjects.size() > 1 || shape ? sub.label + ", " : "";
-            row.push_back({R.panel(scene, rs), std::string(st.name) + "\n" + mode_title(m) + ", " + which + tris});
+            row.push_back({R.panel(scene, rs), std::string(st.name) + "\n" + shading_title(m) + ", " + which + tris});
           }
           sheet.rows.push_back(std::move(row));
         }
@@ -287,14 +209,14 @@ int run(const Args& a) {
       for (Shading m : modes) {
         RenderSettings rs = rs0;
         rs.shading = m;
-        row.push_back({R.panel(scene, rs), std::string(mode_title(m)) + "\n" + (shape ? sub.label + ": " : "") + tris});
+        row.push_back({R.panel(scene, rs), std::string(shading_title(m)) + "\n" + (shape ? sub.label + ": " : "") + tris});
         if (shape && !a.no_heatmaps) {
           // Reference comparison at one sample per pixel, whatever --ssaa says.
           R.renderer.set_settings(rs);
           const Frame& f = R.renderer.render(scene);
           DiffResult d = diff_images(image_of(f), truth_img, Coverage(f.coverage.begin(), f.coverage.end()), truth_cov);
           char cap[160];
-          std::snprintf(cap, sizeof cap, "|%s - exact|\nRMSE %.4f, max %.3f", mode_title(m), d.rmse, d.max_abs);
+          std::snprintf(cap, sizeof cap, "|%s - exact|\nRMSE %.4f, max %.3f", shading_title(m), d.rmse, d.max_abs);
           if (std::isfinite(d.max_abs)) max_err = std::max(max_err, d.max_abs);
           heats.push_back({row_index + 1, row.size() - 1, std::move(d), cap});
         }
@@ -348,24 +270,7 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-heatmaps", a->no_heatmaps, "with --shape: leave out the error heatmaps");
   cmd->add_option("--title", a->title, "sheet title (default: what is compared)");
   cmd->add_option("--scene", a->scene_file, "scene JSON file (flags override it)");
-  std::string models;
-  for (const auto& m : illumination_models()) models += (models.empty() ? "" : " | ") + m.name;
-  cmd->add_option("--lighting", a->lighting, "illumination model: " + models);
-  cmd->add_option("--size", a->size, "panel size WxH (default 240x180)");
-  cmd->add_option("--eye", a->eye, "camera position X,Y,Z");
-  cmd->add_option("--target", a->target, "point looked at X,Y,Z");
-  cmd->add_option("--up", a->up, "up vector X,Y,Z");
-  cmd->add_option("--fov", a->fov, "vertical field of view, degrees");
-  cmd->add_option("--near", a->near, "near plane distance");
-  cmd->add_option("--far", a->far, "far plane distance");
-  cmd->add_option("--ia", a->ia, "ambient intensity I_a R,G,B");
-  cmd->add_option("--ka", a->ka, "k_a R,G,B");
-  cmd->add_option("--kd", a->kd, "k_d R,G,B");
-  cmd->add_option("--ks", a->ks, "k_s R,G,B");
-  cmd->add_option("--shininess", a->shininess, "specular exponent m");
-  cmd->add_option("--light", a->lights, "a light, as for render (repeatable)");
-  cmd->add_option("--background", a->background, "background R,G,B");
-  cmd->add_flag("--cull", a->cull, "cull back faces");
+  add_scene_flags(*cmd, a->scene, "panel size WxH (default 240x180)");
   cmd->add_option("--threads", a->threads, "worker threads (default: all)");
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
 }

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/scene_flags.h"
 #include "core/strict_parse.h"
 #include "shadelab/analytic.h"
 #include "shadelab/error.h"
@@ -33,19 +34,19 @@ namespace {
 // CLI11 2.1 would accept "nan" for a float and wrap "-1" into an unsigned
 // limit, i.e. silently switch the limit off.
 struct NumberFlags {
-  std::string fov, near, far, shininess, crease;
+  std::string crease;
   std::string threads, frames, tile;
   std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners;
 };
 
 struct RenderArgs {
   std::string model, output, scene_file, depth_out, coverage_out, shape;
-  std::string mode, lighting, terms, size, eye, target, up, ia, ka, kd, ks, background, interpolation;
+  std::string mode, terms, interpolation;
+  SceneFlags scene;  // camera, lights, material, size, lighting (shared with compare)
   NumberFlags text;
-  std::optional<float> fov, near, far, shininess, crease;
-  std::vector<std::string> lights;
+  std::optional<float> crease;
   int threads = 0, frames = 0, tile = 64;
-  bool cull = false, no_renormalize = false;
+  bool no_renormalize = false;
   Limits limits;
 };
 
@@ -82,10 +83,6 @@ double mib_flag(const std::string& text, const char* flag) {
 
 void parse_numbers(RenderArgs& a) {
   const NumberFlags& t = a.text;
-  a.fov = float_flag(t.fov, "--fov");
-  a.near = float_flag(t.near, "--near");
-  a.far = float_flag(t.far, "--far");
-  a.shininess = float_flag(t.shininess, "--shininess");
   a.crease = float_flag(t.crease, "--crease-angle");
   if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, static_cast<std::uint64_t>(kMaxThreads)));
   if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
@@ -140,28 +137,7 @@ void same_file_guard(const std::string& out, const std::string& in) {
 SceneSpec spec_from_flags(const RenderArgs& a) {
   SceneSpec s;
   if (!a.model.empty()) s.model = a.model;
-  if (!a.eye.empty()) s.eye = parse_vec3(a.eye, "--eye");
-  if (!a.target.empty()) s.target = parse_vec3(a.target, "--target");
-  if (!a.up.empty()) s.up = parse_vec3(a.up, "--up");
-  s.fov_y_deg = a.fov;
-  s.near = a.near;
-  s.far = a.far;
-  if (!a.lights.empty()) {
-    std::vector<Light> lights;
-    for (const auto& l : a.lights) lights.push_back(parse_light(l));
-    s.lights = lights;
-  }
-  if (!a.ia.empty()) s.ambient = parse_vec3(a.ia, "--ia");
-  if (!a.background.empty()) s.background = parse_vec3(a.background, "--background");
-  if (!a.ka.empty()) s.material.has_ka = true, s.material.ka = parse_vec3(a.ka, "--ka");
-  if (!a.kd.empty()) s.material.has_kd = true, s.material.kd = parse_vec3(a.kd, "--kd");
-  if (!a.ks.empty()) s.material.has_ks = true, s.material.ks = parse_vec3(a.ks, "--ks");
-  if (a.shininess) s.material.has_shininess = true, s.material.shininess = *a.shininess;
-  if (!a.size.empty()) {
-    const glm::ivec2 wh = parse_size(a.size);
-    s.width = wh.x;
-    s.height = wh.y;
-  }
+  apply_scene_flags(a.scene, s);
   if (!a.mode.empty()) {
     Shading sh;
     if (!parse_shading(a.mode, sh)) {
@@ -171,58 +147,12 @@ SceneSpec spec_from_flags(const RenderArgs& a) {
     }
     s.shading = sh;
   }
-  if (!a.lighting.empty()) {
-    if (!has_illumination_model(a.lighting)) {
-      std::vector<std::string> names;
-      for (const auto& m : illumination_models()) names.push_back(m.name);
-      const std::string hint = closest(a.lighting, names);
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw UsageError("unknown --lighting '" + a.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                       " (" + list + ")");
-    }
-    s.lighting = a.lighting;
-  }
   if (!a.terms.empty()) s.terms = parse_terms(a.terms);
-  if (a.cull) s.cull_back_faces = true;
   if (a.crease) {
     if (!(*a.crease >= 0.0f && *a.crease <= 180.0f)) throw UsageError("--crease-angle must be in [0, 180] degrees");
     s.crease_angle_deg = *a.crease;
   }
   return s;
-}
-
-// An analytic shape has no mesh to frame: give the camera and the default
-// lights the shape's bounds instead, wherever the user said nothing.
-void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
-  const float extent = s.kind == AnalyticShape::Kind::plane ? 0.5f * s.size
-                       : s.kind == AnalyticShape::Kind::torus ? s.radius + s.minor_radius
-                                                              : s.radius;
-  Bounds b;
-  b.empty = false;
-  const float height = s.kind == AnalyticShape::Kind::sphere ? extent : s.kind == AnalyticShape::Kind::torus ? s.minor_radius : 0.0f;
-  b.min = s.center - glm::vec3(extent, height, extent);
-  b.max = s.center + glm::vec3(extent, height, extent);
-  const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
-  const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
-  const bool own_eye = spec.eye.has_value();
-  if (!spec.eye) spec.eye = framed.eye;
-  if (!spec.target) spec.target = framed.target;
-  // Near and far must bracket the shape as seen from the eye actually used,
-  // not from the framed one (a given --eye may be much closer).
-  float near = framed.near, far = framed.far;
-  if (own_eye) {
-    const float d = glm::length(*spec.eye - s.center), r = glm::length(b.max - b.min) * 0.5f;
-    near = std::max(d - 1.5f * r, 1e-3f * (d + r));
-    far = d + 2.0f * r;
-  }
-  if (!spec.near) spec.near = near;
-  if (!spec.far) spec.far = far;
-  if (!spec.lights) {
-    Camera c = framed;
-    c.eye = *spec.eye, c.target = *spec.target;
-    spec.lights = default_lights(c, b);
-  }
 }
 
 int run(RenderArgs& a) {
@@ -337,29 +267,12 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--shape", args->shape, "render an exact analytic surface instead of a mesh: sphere:CX,CY,CZ,R | plane:CX,CY,CZ,SIZE | torus:CX,CY,CZ,R,r");
   cmd->add_option("--scene", args->scene_file, "scene JSON file (flags override it)");
   cmd->add_option("--mode", args->mode, "mask | flat | gouraud | phong (default phong)");
-  std::string models;
-  for (const auto& m : illumination_models()) models += (models.empty() ? "" : " | ") + m.name;
-  cmd->add_option("--lighting", args->lighting, "illumination model: " + models + " (default blinn-phong)");
   cmd->add_option("--terms", args->terms, "any of ambient,diffuse,specular (default all)");
-  cmd->add_option("--size", args->size, "WxH (default 800x600)");
-  cmd->add_option("--eye", args->eye, "camera position X,Y,Z (default: frames the model)");
-  cmd->add_option("--target", args->target, "point looked at X,Y,Z");
-  cmd->add_option("--up", args->up, "up vector X,Y,Z (default 0,1,0)");
-  cmd->add_option("--fov", args->text.fov, "vertical field of view, degrees (default 45)");
-  cmd->add_option("--near", args->text.near, "near plane distance");
-  cmd->add_option("--far", args->text.far, "far plane distance");
-  cmd->add_option("--ia", args->ia, "ambient intensity I_a R,G,B (default 1,1,1)");
-  cmd->add_option("--ka", args->ka, "ambient reflectance k_a R,G,B (overrides MTL Ka)");
-  cmd->add_option("--kd", args->kd, "diffuse reflectance k_d R,G,B (overrides MTL Kd)");
-  cmd->add_option("--ks", args->ks, "specular reflectance k_s R,G,B (overrides MTL Ks)");
-  cmd->add_option("--shininess", args->text.shininess, "specular exponent m (overrides MTL Ns)");
-  cmd->add_option("--light", args->lights, "a light (repeatable; default: a key and a fill light)");
-  cmd->add_option("--background", args->background, "background color R,G,B (default 0,0,0)");
+  add_scene_flags(*cmd, args->scene, "WxH (default 800x600)");
   cmd->add_option("--threads", args->text.threads, "worker threads, at most 1024 (default 0: all cores)");
   cmd->add_option("--frames", args->text.frames, "benchmark: render N more frames after a warm-up, print a JSON line");
   cmd->add_option("--depth", args->depth_out, "also write window depth as a one-channel PFM");
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
-  cmd->add_flag("--cull", args->cull, "cull back faces (default off, as OpenGL)");
   cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (speed only; the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");

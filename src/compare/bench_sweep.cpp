@@ -50,15 +50,6 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-const char* mode_label(Shading m) {
-  switch (m) {
-    case Shading::flat: return "flat";
-    case Shading::gouraud: return "Gouraud";
-    case Shading::phong: return "Phong";
-    case Shading::mask: return "mask";
-  }
-  return "?";
-}
 const char* mode_color(Shading m) {
   switch (m) {
     case Shading::flat: return "#2ca02c";
@@ -588,7 +579,7 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
     for (Shading m : {Shading::flat, Shading::gouraud, Shading::phong}) {
       if (!present.count(m)) continue;
       ChartSeries s;
-      s.name = mode_label(m), s.color = mode_color(m), s.marker = mode_marker(m), s.label_points = label;
+      s.name = shading_title(m), s.color = mode_color(m), s.marker = mode_marker(m), s.label_points = label;
       for (const BenchRow* r : sel)
         if (r->mode == m) s.points.push_back(ChartPoint{xf(*r), yf(*r), short_count(double(r->triangles))});
       ch.series.push_back(s);
@@ -600,7 +591,7 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
     for (Shading m : {Shading::gouraud, Shading::phong}) {
       const EqualErrorMode* x = eq->find(m);
       if (!x || !x->reached || x->at_coarsest) continue;
-      const std::string text = std::string(mode_label(m)) + ": " +
+      const std::string text = std::string(shading_title(m)) + ": " +
                                (x_is_time ? fmt("%.3g ms", x->ms) : short_count(x->triangles) + " triangles");
       ch.callouts.push_back(ChartCallout{x_is_time ? x->ms : x->triangles, target, text, mode_color(m)});
     }
@@ -616,7 +607,7 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
       add_series([](const BenchRow& r) { return r.ms_median; }, [](const BenchRow& r) { return r.rmse; }, false);
       std::vector<ChartPoint> all;
       for (const BenchRow* r : sel)
-        all.push_back(ChartPoint{r->ms_median, r->rmse, std::string(mode_label(r->mode)) + " " + short_count(double(r->triangles))});
+        all.push_back(ChartPoint{r->ms_median, r->rmse, std::string(shading_title(r->mode)) + " " + short_count(double(r->triangles))});
       ch.pareto = pareto_front(all);
       ch.label_pareto = true;
       add_callouts(true);
@@ -645,7 +636,7 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
       add_series([](const BenchRow& r) { return double(r.triangles); }, [](const BenchRow& r) { return r.ms_median; }, false);
       for (Shading m : {Shading::flat, Shading::gouraud, Shading::phong}) {
         ChartSeries s;
-        s.name = std::string(mode_label(m)) + " (OBJ models)", s.color = mode_color(m), s.marker = "diamond", s.line = false;
+        s.name = std::string(shading_title(m)) + " (OBJ models)", s.color = mode_color(m), s.marker = "diamond", s.line = false;
         s.label_points = true;
         for (const BenchRow& r : rows)
           if (r.mode == m && !std::isfinite(r.rmse) && r.width == size.x && r.height == size.y && r.rig == rig)
@@ -656,7 +647,7 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
         const BenchRow* big = sel.back();
         for (const BenchRow* r : sel)
           if (r->triangles == sel.back()->triangles && r->mode == Shading::phong) big = r;
-        ch.notes.push_back("At " + short_count(double(big->triangles)) + " triangles (" + mode_label(big->mode) + "): vertex " +
+        ch.notes.push_back("At " + short_count(double(big->triangles)) + " triangles (" + shading_title(big->mode) + "): vertex " +
                            fmt("%.3g", big->ms_vertex) + " ms, setup " + fmt("%.3g", big->ms_setup) + " ms, raster " +
                            fmt("%.3g", big->ms_raster) + " ms, shade " + fmt("%.3g", big->ms_shade) + " ms (per-stage medians).");
       }

@@ -183,6 +183,16 @@ const char* shading_name(Shading s) {
   return "?";
 }
 
+const char* shading_title(Shading s) {
+  switch (s) {
+    case Shading::mask: return "mask";
+    case Shading::flat: return "flat";
+    case Shading::gouraud: return "Gouraud";
+    case Shading::phong: return "Phong";
+  }
+  return "?";
+}
+
 bool parse_shading(const std::string& name, Shading& out) {
   for (Shading s : {Shading::mask, Shading::flat, Shading::gouraud, Shading::phong})
     if (name == shading_name(s)) {

@@ -1,0 +1,105 @@
+#include "cli/scene_flags.h"
+
+#include <algorithm>
+
+#include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
+
+#include "cli/cli_common.h"
+#include "core/strict_parse.h"
+#include "shadelab/error.h"
+#include "shadelab/illumination.h"
+
+namespace shadelab::cli {
+
+void add_scene_flags(CLI::App& cmd, SceneFlags& f, const std::string& size_help) {
+  std::string models;
+  for (const auto& m : illumination_models()) models += (models.empty() ? "" : " | ") + m.name;
+  cmd.add_option("--lighting", f.lighting, "illumination model: " + models + " (default blinn-phong)");
+  cmd.add_option("--size", f.size, size_help);
+  cmd.add_option("--eye", f.eye, "camera position X,Y,Z (default: frames the model)");
+  cmd.add_option("--target", f.target, "point looked at X,Y,Z");
+  cmd.add_option("--up", f.up, "up vector X,Y,Z (default 0,1,0)");
+  cmd.add_option("--fov", f.fov, "vertical field of view, degrees (default 45)");
+  cmd.add_option("--near", f.near, "near plane distance");
+  cmd.add_option("--far", f.far, "far plane distance");
+  cmd.add_option("--ia", f.ia, "ambient intensity I_a R,G,B (default 1,1,1)");
+  cmd.add_option("--ka", f.ka, "ambient reflectance k_a R,G,B (overrides MTL Ka)");
+  cmd.add_option("--kd", f.kd, "diffuse reflectance k_d R,G,B (overrides MTL Kd)");
+  cmd.add_option("--ks", f.ks, "specular reflectance k_s R,G,B (overrides MTL Ks)");
+  cmd.add_option("--shininess", f.shininess, "specular exponent m (overrides MTL Ns)");
+  cmd.add_option("--light", f.lights, "a light (repeatable; default: a key and a fill light)");
+  cmd.add_option("--background", f.background, "background color R,G,B (default 0,0,0)");
+  cmd.add_flag("--cull", f.cull, "cull back faces (default off, as OpenGL)");
+}
+
+void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
+  if (!f.eye.empty()) s.eye = parse_vec3(f.eye, "--eye");
+  if (!f.target.empty()) s.target = parse_vec3(f.target, "--target");
+  if (!f.up.empty()) s.up = parse_vec3(f.up, "--up");
+  if (!f.fov.empty()) s.fov_y_deg = parse_float_strict(f.fov, "--fov");
+  if (!f.near.empty()) s.near = parse_float_strict(f.near, "--near");
+  if (!f.far.empty()) s.far = parse_float_strict(f.far, "--far");
+  if (!f.lights.empty()) {
+    std::vector<Light> lights;
+    for (const auto& l : f.lights) lights.push_back(parse_light(l));
+    s.lights = lights;
+  }
+  if (!f.ia.empty()) s.ambient = parse_vec3(f.ia, "--ia");
+  if (!f.background.empty()) s.background = parse_vec3(f.background, "--background");
+  if (!f.ka.empty()) s.material.has_ka = true, s.material.ka = parse_vec3(f.ka, "--ka");
+  if (!f.kd.empty()) s.material.has_kd = true, s.material.kd = parse_vec3(f.kd, "--kd");
+  if (!f.ks.empty()) s.material.has_ks = true, s.material.ks = parse_vec3(f.ks, "--ks");
+  if (!f.shininess.empty()) s.material.has_shininess = true, s.material.shininess = parse_float_strict(f.shininess, "--shininess");
+  if (!f.size.empty()) {
+    const glm::ivec2 wh = parse_size(f.size);
+    s.width = wh.x;
+    s.height = wh.y;
+  }
+  if (!f.lighting.empty()) {
+    if (!has_illumination_model(f.lighting)) {
+      std::vector<std::string> names;
+      for (const auto& m : illumination_models()) names.push_back(m.name);
+      const std::string hint = closest(f.lighting, names);
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw UsageError("unknown --lighting '" + f.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                       " (" + list + ")");
+    }
+    s.lighting = f.lighting;
+  }
+  if (f.cull) s.cull_back_faces = true;
+}
+
+void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
+  const float extent = s.kind == AnalyticShape::Kind::plane ? 0.5f * s.size
+                       : s.kind == AnalyticShape::Kind::torus ? s.radius + s.minor_radius
+                                                              : s.radius;
+  Bounds b;
+  b.empty = false;
+  const float height = s.kind == AnalyticShape::Kind::sphere ? extent : s.kind == AnalyticShape::Kind::torus ? s.minor_radius : 0.0f;
+  b.min = s.center - glm::vec3(extent, height, extent);
+  b.max = s.center + glm::vec3(extent, height, extent);
+  const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
+  const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
+  const bool own_eye = spec.eye.has_value();
+  if (!spec.eye) spec.eye = framed.eye;
+  if (!spec.target) spec.target = framed.target;
+  // Near and far must bracket the shape as seen from the eye actually used,
+  // not from the framed one (a given --eye may be much closer).
+  float near = framed.near, far = framed.far;
+  if (own_eye) {
+    const float d = glm::length(*spec.eye - s.center), r = glm::length(b.max - b.min) * 0.5f;
+    near = std::max(d - 1.5f * r, 1e-3f * (d + r));
+    far = d + 2.0f * r;
+  }
+  if (!spec.near) spec.near = near;
+  if (!spec.far) spec.far = std::max(far, *spec.near * 1.01f);  // a given --near beyond the shape still gets near < far
+  if (!spec.lights) {
+    Camera c = framed;
+    c.eye = *spec.eye, c.target = *spec.target;
+    spec.lights = default_lights(c, b);
+  }
+}
+
+}  // namespace shadelab::cli

@@ -1,0 +1,39 @@
+// The scene flags `render` and `compare` share: camera, lights, material,
+// image size, illumination model. Registered and parsed in one place, so the
+// two commands accept the same text and mean the same thing by it.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shadelab/analytic.h"
+#include "shadelab/scene_file.h"
+
+namespace CLI {
+class App;
+}
+
+namespace shadelab::cli {
+
+struct SceneFlags {
+  std::string lighting, size, eye, target, up, ia, ka, kd, ks, background;
+  // Numbers arrive as text and are parsed strictly (std::from_chars: no
+  // locale, no nan/inf, nothing after the number); CLI11 would take "nan".
+  std::string fov, near, far, shininess;
+  std::vector<std::string> lights;
+  bool cull = false;
+};
+
+// Registers --lighting --size --eye --target --up --fov --near --far --ia
+// --ka --kd --ks --shininess --light --background --cull on `cmd`.
+void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const std::string& size_help);
+
+// Sets the SceneSpec fields the given flags name (the others stay unset, so
+// a scene file or the defaults fill them). Throws UsageError naming the flag.
+void apply_scene_flags(const SceneFlags& flags, SceneSpec& spec);
+
+// An analytic shape has no mesh to frame: give the camera, its clipping
+// planes and the default lights the shape's bounds instead, wherever the
+// flags and the scene file said nothing.
+void frame_for_shape(const AnalyticShape& shape, SceneSpec& spec);
+
+}  // namespace shadelab::cli

@@ -1,6 +1,7 @@
 // Scene files (JSON), the CLI's compact value forms, and the defaults that
 // turn a partial description into a complete scene. The format is documented
 // in docs/scene-format.md; keep the two in step.
+#include "core/strict_parse.h"
 #include "shadelab/scene_file.h"
 
 #include <algorithm>
@@ -627,22 +628,8 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   }
 }
 
-// One finite float, in the C locale's syntax whatever the locale (from_chars).
-float parse_float(std::string_view text, const std::string& what) {
-  const std::string_view s = trim(text);
-  if (s.empty()) throw UsageError(what + ": expected a number, got '" + std::string(text) + "'");
-  std::string_view digits = s;
-  // from_chars takes a '-' but no '+'; allow "+1", not "+-1".
-  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') digits.remove_prefix(1);
-  float v = 0.0f;
-  const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-  if (r.ec == std::errc::result_out_of_range)
-    throw UsageError(what + ": " + std::string(s) + " is out of the float range");
-  if (r.ec != std::errc() || r.ptr != digits.data() + digits.size())
-    throw UsageError(what + ": '" + std::string(s) + "' is not a number");
-  if (!std::isfinite(v)) throw UsageError(what + ": " + std::string(s) + " is not a finite number");
-  return v;
-}
+// One finite float, in the C locale's syntax whatever the locale.
+float parse_float(std::string_view text, const std::string& what) { return parse_float_strict(text, what); }
 
 glm::vec3 parse_vec3_view(std::string_view text, const std::string& what) {
   const auto parts = split(text, ',');

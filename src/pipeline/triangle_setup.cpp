@@ -3,11 +3,17 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include <glm/geometric.hpp>
 
+#include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
 #include "pipeline/clipper.h"
+
+// The lane helpers pass vector values; they are always inlined, so the ABI
+// note about vector arguments without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace shadelab {
 namespace {
@@ -238,10 +244,150 @@ void bin(const SetupInput& in, SetupChunk& out) {
   for (std::size_t k = 0; k < m; ++k) out.items[cursor[out.tile_of_item[k]]++] = out.unsorted[k];
 }
 
-}  // namespace
+// The front end of setup for L triangles at a time, in vector lanes: the
+// tests that reject most triangles of a dense mesh (box between pixel
+// centers, zero area, culling), orientation, the top-left rule, the edge
+// values and the coverage of tiny pieces. Exact in 32-bit integers for
+// triangles of extent <= 30000 (117 pixels; see Emitter::emit for the
+// bound); larger ones, and clipped ones, take the scalar Emitter::emit, so
+// every triangle gets the same TriSetup bits as there (tests/
+// test_setup_lanes.cpp checks both against an independent 64-bit setup).
+// Setup went from ~415 to ~250 instructions a triangle at 1M triangles
+// (callgrind, AVX2 variant); see docs/performance.md for what that bought.
+template <int L>
+struct SetupLanes;
+template <>
+struct SetupLanes<4> {
+  typedef std::int32_t I __attribute__((vector_size(16)));
+  typedef std::uint32_t U __attribute__((vector_size(16)));
+};
+template <>
+struct SetupLanes<8> {
+  typedef std::int32_t I __attribute__((vector_size(32)));
+  typedef std::uint32_t U __attribute__((vector_size(32)));
+};
+template <>
+struct SetupLanes<16> {
+  typedef std::int32_t I __attribute__((vector_size(64)));
+  typedef std::uint32_t U __attribute__((vector_size(64)));
+};
 
-void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
-                 SetupChunk& out) {
+template <int L>
+struct FrontEnd {
+  using I = typename SetupLanes<L>::I;
+  using U = typename SetupLanes<L>::U;
+
+  // in: window positions of the three vertices (24.8 fixed point)
+  alignas(64) std::int32_t ax[L], ay[L], bx[L], by[L], cx[L], cy[L];
+  // out, per lane
+  alignas(64) std::int32_t fast[L];    // -1: the results below are exact for this lane
+  alignas(64) std::int32_t accept[L];  // -1: emit it (only meaningful where fast)
+  alignas(64) std::int32_t swap[L];    // -1: vertices 1 and 2 swapped for a positive area
+  alignas(64) std::int32_t area[L], x0[L], x1[L], y0[L], y1[L], e0[L], e1[L], e2[L], top_left[L], micro[L];
+
+  template <class V>
+  [[gnu::always_inline]] static V load(const std::int32_t* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  template <class V>
+  [[gnu::always_inline]] static void store(std::int32_t* p, const V& v) {
+    std::memcpy(p, &v, sizeof v);
+  }
+  [[gnu::always_inline]] static I vmin(I a, I b) { return a < b ? a : b; }
+  [[gnu::always_inline]] static I vmax(I a, I b) { return a < b ? b : a; }
+
+  [[gnu::always_inline]] void run(int width, int height, bool cull) {
+    const I Ax = load<I>(ax), Ay = load<I>(ay), Bx0 = load<I>(bx), By0 = load<I>(by), Cx0 = load<I>(cx),
+            Cy0 = load<I>(cy);
+    const I xmin = vmin(vmin(Ax, Bx0), Cx0), xmax = vmax(vmax(Ax, Bx0), Cx0);
+    const I ymin = vmin(vmin(Ay, By0), Cy0), ymax = vmax(vmax(Ay, By0), Cy0);
+    const I zero = I{};
+    // pixel_lo / pixel_hi: first center >= v, last center <= v
+    const I X0 = vmax((xmin - kHalfPixel + kSubpixel - 1) >> kSubpixelBits, zero);
+    const I X1 = vmin((xmax - kHalfPixel) >> kSubpixelBits, zero + (width - 1));
+    const I Y0 = vmax((ymin - kHalfPixel + kSubpixel - 1) >> kSubpixelBits, zero);
+    const I Y1 = vmin((ymax - kHalfPixel) >> kSubpixelBits, zero + (height - 1));
+    const I ext = vmax(xmax - xmin, ymax - ymin);
+    store(fast, ext <= 30000);
+    // Products in wrapping unsigned lanes: exact where `fast` holds, and
+    // free of overflow (undefined for signed) where it does not.
+    const auto mul = [](I a, I b) { return (I)((U)a * (U)b); };
+    const I ar = mul(Cx0 - Bx0, Ay - By0) - mul(Cy0 - By0, Ax - Bx0);
+    const I neg = ar < 0;
+    I ok = (X0 <= X1) & (Y0 <= Y1) & (ar != 0);
+    if (cull) ok &= (ar <= 0);
+    const I Bx = neg ? Cx0 : Bx0, By = neg ? Cy0 : By0, Cx = neg ? Bx0 : Cx0, Cy = neg ? By0 : Cy0;
+    // Edge k from vertex k+1 to vertex k+2: (dx_k, dy_k); top or left edges
+    // own the centers on them (dy < 0, or dy == 0 and dx > 0).
+    const I dx0 = Cx - Bx, dy0 = Cy - By, dx1 = Ax - Cx, dy1 = Ay - Cy, dx2 = Bx - Ax, dy2 = By - Ay;
+    const I tl0 = (dy0 < 0) | ((dy0 == 0) & (dx0 > 0));
+    const I tl1 = (dy1 < 0) | ((dy1 == 0) & (dx1 > 0));
+    const I tl2 = (dy2 < 0) | ((dy2 == 0) & (dx2 > 0));
+    const I px = X0 * kSubpixel + kHalfPixel, py = Y0 * kSubpixel + kHalfPixel;
+    // E_k at the center of (x0, y0), minus 1 where the edge is not top-left (~tl: 0 or -1)
+    const I E0 = mul(dx0, py - By) - mul(dy0, px - Bx) + ~tl0;
+    const I E1 = mul(dx1, py - Cy) - mul(dy1, px - Cx) + ~tl1;
+    const I E2 = mul(dx2, py - Ay) - mul(dy2, px - Ax) + ~tl2;
+    // Boxes of at most 2x2 centers: coverage of each, as the rasterizer decides it.
+    const I tiny = ((X1 - X0) <= 1) & ((Y1 - Y0) <= 1);
+    const I wide_x = X1 > X0, wide_y = Y1 > Y0;
+    const I sx0 = mul(zero - dy0, zero + kSubpixel), sy0 = mul(dx0, zero + kSubpixel);
+    const I sx1 = mul(zero - dy1, zero + kSubpixel), sy1 = mul(dx1, zero + kSubpixel);
+    const I sx2 = mul(zero - dy2, zero + kSubpixel), sy2 = mul(dx2, zero + kSubpixel);
+    const auto add = [](I a, I b) { return (I)((U)a + (U)b); };
+    const I c00 = (E0 | E1 | E2) >= 0;
+    const I c10 = wide_x & ((add(E0, sx0) | add(E1, sx1) | add(E2, sx2)) >= 0);
+    const I c01 = wide_y & ((add(E0, sy0) | add(E1, sy1) | add(E2, sy2)) >= 0);
+    const I c11 = wide_x & wide_y & ((add(add(E0, sx0), sy0) | add(add(E1, sx1), sy1) | add(add(E2, sx2), sy2)) >= 0);
+    const I m = tiny & ((c00 & 1) | (c10 & 2) | (c01 & 4) | (c11 & 8));
+    ok &= ~(tiny & (m == 0));  // a tiny piece covering no center is dropped
+    store(accept, ok);
+    store(swap, neg);
+    store(area, neg ? zero - ar : ar);
+    store(x0, X0), store(x1, X1), store(y0, Y0), store(y1, Y1);
+    store(e0, E0), store(e1, E1), store(e2, E2);
+    store(top_left, (tl0 & 1) | (tl1 & 2) | (tl2 & 4));
+    store(micro, m);
+  }
+};
+
+// Lane j of a FrontEnd that accepted it, as Emitter::emit would set it up.
+template <int L>
+[[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
+                                             const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
+                                             std::uint16_t chunk, SetupChunk& out) {
+  const bool swapped = f.swap[j] != 0;
+  const ScreenVertex& b = swapped ? c0 : b0;
+  const ScreenVertex& c = swapped ? b0 : c0;
+  TriSetup t;
+  t.X[0] = a.x, t.X[1] = b.x, t.X[2] = c.x;
+  t.Y[0] = a.y, t.Y[1] = b.y, t.Y[2] = c.y;
+  t.q[0] = a.q, t.q[1] = b.q, t.q[2] = c.q;
+  t.v[0] = idx.x, t.v[1] = swapped ? idx.z : idx.y, t.v[2] = swapped ? idx.y : idx.z;
+  t.e[0] = f.e0[j], t.e[1] = f.e1[j], t.e[2] = f.e2[j];
+  t.x0 = static_cast<std::uint16_t>(f.x0[j]), t.x1 = static_cast<std::uint16_t>(f.x1[j]);
+  t.y0 = static_cast<std::uint16_t>(f.y0[j]), t.y1 = static_cast<std::uint16_t>(f.y1[j]);
+  t.top_left = static_cast<std::uint8_t>(f.top_left[j]);
+  t.wide = 0;
+  t.micro = static_cast<std::uint8_t>(f.micro[j]);
+  const double inv_area = 1.0 / static_cast<double>(f.area[j]);
+  t.z0 = a.z;
+  t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
+  t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
+  t.tri = tri;
+  t.chunk = chunk;
+  t.remap = kNoRemap;
+  out.tris.push_back(t);
+}
+
+// One chunk: clip, set up and bin its triangles, L at a time. Compiled once
+// per instruction set (below), like the raster and shading kernels; integer
+// math and IEEE operations without contraction give the same bits in each.
+template <int L>
+[[gnu::always_inline]] inline void setup_chunk_body(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end,
+                                                    std::uint16_t chunk_index, SetupChunk& out) {
   out.tris.clear();
   out.remaps.clear();
   out.clipped = 0;
@@ -251,47 +397,109 @@ void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tr
   Emitter emitter{in, out, chunk_index};
   FlatShader flat{in, {}, {}, 0, 0};
   const bool is_flat = in.shading == Shading::flat;
+  FrontEnd<L> fe;
+  std::uint8_t kind[L];  // 0 skip, 1 no clipping needed, 2 clip
+  glm::uvec3 idx[L];
 
-  for (std::uint32_t t = tri_begin; t < tri_end; ++t) {
-    const glm::uvec3 idx = mesh.triangles[t];
-    if (idx.x >= nverts || idx.y >= nverts || idx.z >= nverts) continue;
-    const std::uint8_t oc0 = vb.outcode[idx.x], oc1 = vb.outcode[idx.y], oc2 = vb.outcode[idx.z];
-    if ((oc0 | oc1 | oc2) & kInvalid) continue;
-    if (oc0 & oc1 & oc2 & kFrustumBits) continue;  // all three outside the same frustum plane
-    bool emitted = false;
-    std::uint32_t verts[3] = {idx.x, idx.y, idx.z};
-    if (((oc0 | oc1 | oc2) & kClipBits) == 0) {
-      ScreenVertex s[3] = {vb.screen[idx.x], vb.screen[idx.y], vb.screen[idx.z]};
-      emitted = emitter.emit(s, verts, t, nullptr);
-    } else {
-      ++out.clipped;
-      const glm::vec4 v[3] = {vb.clip[idx.x], vb.clip[idx.y], vb.clip[idx.z]};
-      ClipPolygon poly;
-      clip_triangle(v, static_cast<std::uint8_t>((oc0 | oc1 | oc2) & kClipBits), in.viewport, poly);
-      ScreenVertex sp[kMaxClipVertices];
-      // Clipping leaves w >= near > 0 in exact arithmetic; a rounding-level
-      // w (or a non-finite or far out-of-band vertex) from a degenerate
-      // triangle would overflow 1/w or the fixed-point conversion: drop it.
-      bool usable = true;
-      for (int k = 0; k < poly.count && usable; ++k) {
-        const glm::vec4& c = poly.pos[k];
-        usable = c.w >= 1e-12f && std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
-                 std::fabs(c.x) <= 2.0f * in.viewport.guard_x * c.w && std::fabs(c.y) <= 2.0f * in.viewport.guard_y * c.w;
+  for (std::uint32_t t0 = tri_begin; t0 < tri_end; t0 += L) {
+    const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
+    for (int j = 0; j < L; ++j) {
+      kind[j] = 0;
+      fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
+      if (j >= n) continue;
+      const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
+      idx[j] = v;
+      if (v.x >= nverts || v.y >= nverts || v.z >= nverts) continue;
+      const std::uint8_t oc0 = vb.outcode[v.x], oc1 = vb.outcode[v.y], oc2 = vb.outcode[v.z];
+      if ((oc0 | oc1 | oc2) & kInvalid) continue;
+      if (oc0 & oc1 & oc2 & kFrustumBits) continue;  // all three outside the same frustum plane
+      if (((oc0 | oc1 | oc2) & kClipBits) != 0) {
+        kind[j] = 2;
+        continue;
       }
-      if (!usable) poly.count = 0;
-      for (int k = 0; k < poly.count; ++k) sp[k] = to_screen(poly.pos[k], in.viewport);
-      for (int k = 1; k + 1 < poly.count; ++k) {  // the clipped polygon is convex: fan from vertex 0
-        ScreenVertex s[3] = {sp[0], sp[k], sp[k + 1]};
-        const glm::vec3 rows[3] = {poly.bary[0], poly.bary[k], poly.bary[k + 1]};
-        std::uint32_t original[3] = {idx.x, idx.y, idx.z};
-        emitted |= emitter.emit(s, original, t, rows);
-      }
+      kind[j] = 1;
+      const ScreenVertex &a = vb.screen[v.x], &b = vb.screen[v.y], &c = vb.screen[v.z];
+      fe.ax[j] = a.x, fe.ay[j] = a.y, fe.bx[j] = b.x, fe.by[j] = b.y, fe.cx[j] = c.x, fe.cy[j] = c.y;
     }
-    if (emitted && is_flat)
-      flat.add(t, idx, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[idx.x]);
+    fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
+    for (int j = 0; j < n; ++j) {
+      if (kind[j] == 0) continue;
+      const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
+      const glm::uvec3 v = idx[j];
+      bool emitted = false;
+      if (kind[j] == 1) {
+        if (fe.fast[j]) {
+          emitted = fe.accept[j] != 0;
+          if (emitted) emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, chunk_index, out);
+        } else {
+          ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
+          std::uint32_t verts[3] = {v.x, v.y, v.z};
+          emitted = emitter.emit(s, verts, t, nullptr);
+        }
+      } else {
+        ++out.clipped;
+        const std::uint8_t planes =
+            static_cast<std::uint8_t>((vb.outcode[v.x] | vb.outcode[v.y] | vb.outcode[v.z]) & kClipBits);
+        const glm::vec4 cv[3] = {vb.clip[v.x], vb.clip[v.y], vb.clip[v.z]};
+        ClipPolygon poly;
+        clip_triangle(cv, planes, in.viewport, poly);
+        ScreenVertex sp[kMaxClipVertices];
+        // Clipping leaves w >= near > 0 in exact arithmetic; a rounding-level
+        // w (or a non-finite or far out-of-band vertex) from a degenerate
+        // triangle would overflow 1/w or the fixed-point conversion: drop it.
+        bool usable = true;
+        for (int k = 0; k < poly.count && usable; ++k) {
+          const glm::vec4& c = poly.pos[k];
+          usable = c.w >= 1e-12f && std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
+                   std::fabs(c.x) <= 2.0f * in.viewport.guard_x * c.w && std::fabs(c.y) <= 2.0f * in.viewport.guard_y * c.w;
+        }
+        if (!usable) poly.count = 0;
+        for (int k = 0; k < poly.count; ++k) sp[k] = to_screen(poly.pos[k], in.viewport);
+        for (int k = 1; k + 1 < poly.count; ++k) {  // the clipped polygon is convex: fan from vertex 0
+          ScreenVertex s[3] = {sp[0], sp[k], sp[k + 1]};
+          const glm::vec3 rows[3] = {poly.bary[0], poly.bary[k], poly.bary[k + 1]};
+          std::uint32_t original[3] = {v.x, v.y, v.z};
+          emitted |= emitter.emit(s, original, t, rows);
+        }
+      }
+      if (emitted && is_flat) flat.add(t, v, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[v.x]);
+    }
   }
   flat.flush();
   bin(in, out);
+}
+
+using SetupFn = void (*)(const SetupInput&, std::uint32_t, std::uint32_t, std::uint16_t, SetupChunk&);
+void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c, SetupChunk& out) {
+  setup_chunk_body<4>(in, b, e, c, out);
+}
+#if SHADELAB_ISA_DISPATCH
+[[SHADELAB_TARGET_AVX2]] void setup_avx2(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c,
+                                         SetupChunk& out) {
+  setup_chunk_body<8>(in, b, e, c, out);
+}
+[[SHADELAB_TARGET_AVX512]] void setup_avx512(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c,
+                                             SetupChunk& out) {
+  setup_chunk_body<16>(in, b, e, c, out);
+}
+#endif
+
+SetupFn pick_setup() {
+#if SHADELAB_ISA_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return &setup_avx512;
+    case KernelIsa::avx2: return &setup_avx2;
+    case KernelIsa::baseline: break;
+  }
+#endif
+  return &setup_baseline;
+}
+
+}  // namespace
+
+void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
+                 SetupChunk& out) {
+  pick_setup()(in, tri_begin, tri_end, chunk_index, out);
 }
 
 }  // namespace shadelab

@@ -55,8 +55,7 @@ struct Prepared {
     chunks.resize(chunk_count);
     const SetupInput sin = setup_input();
     for (std::uint32_t c = 0; c < chunk_count; ++c)
-      setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), static_cast<std::uint16_t>(c),
-                  chunks[c]);
+      setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), chunks[c]);
   }
   SetupInput setup_input() const {
     return SetupInput{&scene.mesh, &vb, Viewport(kW, kH), grid, false, Shading::phong, nullptr, &env, &materials,
@@ -99,8 +98,7 @@ void BM_SetupAndBin(benchmark::State& state) {
   std::vector<SetupChunk> chunks(p.chunk_count);
   for (auto _ : state) {
     for (std::uint32_t c = 0; c < p.chunk_count; ++c)
-      setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), static_cast<std::uint16_t>(c),
-                  chunks[c]);
+      setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), chunks[c]);
     benchmark::DoNotOptimize(chunks.data());
   }
   state.SetItemsProcessed(state.iterations() * n);

@@ -25,7 +25,7 @@ inline std::vector<int> hit_counts(const Mesh& mesh, int w, int h, glm::mat4 cli
   TileGrid grid{std::max(w, h), 1, 1};
   SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
   SetupChunk chunk;
-  setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), 0, chunk);
+  setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), chunk);
   std::vector<int> hits(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
   TileBuffers tile;
   for (const TriSetup& t : chunk.tris) {

@@ -130,31 +130,33 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
       SetupChunk chunk;
       std::vector<bool> seen(mesh.triangles.size(), false);
       for (std::uint32_t b = 0; b < mesh.triangles.size(); b += kChunkTriangles) {
-        setup_chunk(sin, b, std::min<std::uint32_t>(static_cast<std::uint32_t>(mesh.triangles.size()), b + kChunkTriangles),
-                    static_cast<std::uint16_t>(b / kChunkTriangles), chunk);
+        setup_chunk(sin, b, std::min<std::uint32_t>(static_cast<std::uint32_t>(mesh.triangles.size()), b + kChunkTriangles), chunk);
         std::uint32_t prev = 0;
-        for (const TriSetup& t : chunk.tris) {
-          ASSERT_LT(t.tri, want.size());
-          ASSERT_GE(t.tri, prev) << "records out of input order";
-          prev = t.tri;
-          const Expected& e = want[t.tri];
-          ASSERT_TRUE(e.kept) << "triangle " << t.tri << " kept but covers no center (or is culled)";
-          seen[t.tri] = true;
+        ASSERT_EQ(chunk.refs.size(), chunk.tris.size());
+        for (std::size_t i = 0; i < chunk.tris.size(); ++i) {
+          const TriSetup& t = chunk.tris[i];
+          const PieceRef& ref = chunk.refs[i];
+          ASSERT_LT(ref.tri, want.size());
+          ASSERT_GE(ref.tri, prev) << "records out of input order";
+          prev = ref.tri;
+          const Expected& e = want[ref.tri];
+          ASSERT_TRUE(e.kept) << "triangle " << ref.tri << " kept but covers no center (or is culled)";
+          seen[ref.tri] = true;
           for (int k = 0; k < 3; ++k) {
-            EXPECT_EQ(t.X[k], e.X[k]) << t.tri;
-            EXPECT_EQ(t.Y[k], e.Y[k]) << t.tri;
-            EXPECT_EQ(t.v[k], e.v[k]) << t.tri;
-            if (!t.wide) {
-              EXPECT_EQ(t.e[k], e.e[k]) << t.tri << " edge " << k;
+            EXPECT_EQ(t.X[k], e.X[k]) << ref.tri;
+            EXPECT_EQ(t.Y[k], e.Y[k]) << ref.tri;
+            EXPECT_EQ(ref.v[k], e.v[k]) << ref.tri;
+            if (!t.wide) {  // what the rasterizer starts from
+              EXPECT_EQ(static_cast<std::int32_t>(edge_at_box(t, k)), e.e[k]) << ref.tri << " edge " << k;
             }
           }
-          EXPECT_EQ(t.x0, e.x0) << t.tri;
-          EXPECT_EQ(t.x1, e.x1) << t.tri;
-          EXPECT_EQ(t.y0, e.y0) << t.tri;
-          EXPECT_EQ(t.y1, e.y1) << t.tri;
-          EXPECT_EQ(t.top_left, e.top_left) << t.tri;
-          EXPECT_EQ(t.micro, e.micro) << t.tri;
-          EXPECT_EQ(t.remap, kNoRemap);
+          EXPECT_EQ(t.x0, e.x0) << ref.tri;
+          EXPECT_EQ(t.x1, e.x1) << ref.tri;
+          EXPECT_EQ(t.y0, e.y0) << ref.tri;
+          EXPECT_EQ(t.y1, e.y1) << ref.tri;
+          EXPECT_EQ(t.top_left, e.top_left) << ref.tri;
+          EXPECT_EQ(t.micro, e.micro) << ref.tri;
+          EXPECT_EQ(ref.remap, kNoRemap);
           const std::int32_t ext = std::max({std::max({t.X[0], t.X[1], t.X[2]}) - std::min({t.X[0], t.X[1], t.X[2]}),
                                              std::max({t.Y[0], t.Y[1], t.Y[2]}) - std::min({t.Y[0], t.Y[1], t.Y[2]})});
           (ext <= 30000 ? checked_lanes : checked_scalar) += 1;

@@ -83,7 +83,7 @@ template <int L, bool Persp>
     sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dx
     sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dy
     bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;                                            // -1
-    row[k] = static_cast<std::uint32_t>(t.e[k]) + static_cast<std::uint32_t>(s.px0 - t.x0) * sx[k] +
+    row[k] = edge_at_box(t, k) + static_cast<std::uint32_t>(s.px0 - t.x0) * sx[k] +
              static_cast<std::uint32_t>(s.py0 - t.y0) * sy[k];
   }
   const I lane_index = Lanes<L>::index;
@@ -143,6 +143,7 @@ template <bool Persp>
     sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
     bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;
   }
+  const std::uint32_t box_e0 = edge_at_box(t, 0), box_e1 = edge_at_box(t, 1), box_e2 = edge_at_box(t, 2);
   std::uint64_t fragments = 0;
   for (unsigned m = t.micro; m != 0; m &= m - 1) {
     const unsigned bit = static_cast<unsigned>(__builtin_ctz(m));
@@ -150,9 +151,9 @@ template <bool Persp>
     const int x = t.x0 + i, y = t.y0 + j;
     if (x < tile.x0 || x >= tile.x0 + tile.w || y < tile.y0 || y >= tile.y0 + tile.h) continue;
     const std::uint32_t ui = static_cast<std::uint32_t>(i), uj = static_cast<std::uint32_t>(j);
-    const std::uint32_t e0 = static_cast<std::uint32_t>(t.e[0]) + ui * sx[0] + uj * sy[0];
-    const std::uint32_t e1 = static_cast<std::uint32_t>(t.e[1]) + ui * sx[1] + uj * sy[1];
-    const std::uint32_t e2 = static_cast<std::uint32_t>(t.e[2]) + ui * sx[2] + uj * sy[2];
+    const std::uint32_t e0 = box_e0 + ui * sx[0] + uj * sy[0];
+    const std::uint32_t e1 = box_e1 + ui * sx[1] + uj * sy[1];
+    const std::uint32_t e2 = box_e2 + ui * sx[2] + uj * sy[2];
     const float f0 = static_cast<float>(static_cast<std::int32_t>(e0 - bias[0]));
     const float f1 = static_cast<float>(static_cast<std::int32_t>(e1 - bias[1]));
     const float f2 = static_cast<float>(static_cast<std::int32_t>(e2 - bias[2]));

@@ -61,7 +61,7 @@ struct Renderer::Impl {
   std::vector<glm::vec3> flat_colors;
   std::vector<TileBuffers> tiles;  // one per thread
   std::vector<ResolveScratch> scratch;  // one per thread
-  std::vector<const TriSetup*> chunk_tris;
+  std::vector<const PieceRef*> chunk_refs;
   ShadeEnv env;
   std::vector<ShadeMaterial> materials;
 
@@ -111,8 +111,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
-    setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), static_cast<std::uint16_t>(c),
-                chunks[static_cast<std::size_t>(c)]);
+    setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[static_cast<std::size_t>(c)]);
   }
   stats.ms_setup = ms_since(t0);
 
@@ -120,11 +119,11 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   t0 = Clock::now();
   if (tiles.size() < static_cast<std::size_t>(threads)) tiles.resize(static_cast<std::size_t>(threads));
   if (scratch.size() < static_cast<std::size_t>(threads)) scratch.resize(static_cast<std::size_t>(threads));
-  chunk_tris.resize(chunk_count);
-  for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_tris[c] = chunks[c].tris.data();
+  chunk_refs.resize(chunk_count);
+  for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
   ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
-                   chunk_tris.data()};
+                   chunk_refs.data()};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
@@ -132,8 +131,18 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     TileBuffers& tile = tiles[static_cast<std::size_t>(omp_get_thread_num())];
     const int tx = t % grid.tiles_x, ty = t / grid.tiles_x;
     const int x0 = tx * grid.tile, y0 = ty * grid.tile;
+    const int tw = std::min(grid.tile, settings.width - x0), th = std::min(grid.tile, settings.height - y0);
+    bool empty = true;  // no piece binned here: skip the tile buffers altogether
+    for (std::uint32_t c = 0; c < chunk_count && empty; ++c)
+      empty = chunks[c].offsets[static_cast<std::size_t>(t)] == chunks[c].offsets[static_cast<std::size_t>(t) + 1];
+    if (empty) {
+      const auto e0 = Clock::now();
+      resolve_empty_tile(rin, x0, y0, tw, th, frame);
+      shade_ms += ms_since(e0);
+      continue;
+    }
     const auto r0 = Clock::now();
-    tile.reset(x0, y0, std::min(grid.tile, settings.width - x0), std::min(grid.tile, settings.height - y0), grid.tile);
+    tile.reset(x0, y0, tw, th, grid.tile);
     tile.fragments = 0;
     rasterize_tile(chunks, chunk_count, t, tile, settings.perspective_correct);
     const auto r1 = Clock::now();

@@ -30,15 +30,20 @@ struct ResolveInput {
   const ShadeEnv* env;
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
-  const TriSetup* const* chunk_tris;  // chunk_tris[c] = (*chunks)[c].tris.data()
+  const PieceRef* const* chunk_refs;  // chunk_refs[c] = (*chunks)[c].refs.data()
 };
 
 // Per-thread scratch of the resolve stage, reused across tiles and frames;
 // one cache line each, so two threads never write the same line.
 struct alignas(64) ResolveScratch {
-  std::vector<std::uint32_t> tile_index;   // visible pixels: index in the tile
-  std::vector<std::uint32_t> frame_index;  // and in the frame
+  std::vector<std::uint32_t> tile_index;  // visible pixels: index in the tile
+  std::vector<glm::vec3> color;           // the tile's colors, copied to the frame row by row
 };
+
+// A tile no piece was binned to: background, depth 1, coverage 0, written
+// straight to the frame (no tile buffers to clear, nothing to rasterize).
+// Most tiles of a typical frame are empty; this is the frame-write floor.
+void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Frame& frame);
 
 // Returns the number of visible pixels.
 std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame, ResolveScratch& scratch);

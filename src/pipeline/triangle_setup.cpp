@@ -35,7 +35,6 @@ int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }      
 struct Emitter {
   const SetupInput& in;
   SetupChunk& out;
-  std::uint16_t chunk;
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
   // pixel center or is culled. The cheap rejections come first: most
@@ -123,12 +122,12 @@ struct Emitter {
     }
 
     TriSetup t;  // filled completely below, then appended once
+    PieceRef r;
     for (int k = 0; k < 3; ++k) {
       t.X[k] = s[k].x;
       t.Y[k] = s[k].y;
       t.q[k] = s[k].q;
-      t.v[k] = verts[k];
-      t.e[k] = wide ? 0 : static_cast<std::int32_t>(e64[k]);
+      r.v[k] = verts[k];
     }
     t.x0 = static_cast<std::uint16_t>(x0), t.x1 = static_cast<std::uint16_t>(x1);
     t.y0 = static_cast<std::uint16_t>(y0), t.y1 = static_cast<std::uint16_t>(y1);
@@ -140,14 +139,14 @@ struct Emitter {
     t.z0 = s[0].z;
     t.dz1 = static_cast<float>((static_cast<double>(s[1].z) - s[0].z) * inv_area);
     t.dz2 = static_cast<float>((static_cast<double>(s[2].z) - s[0].z) * inv_area);
-    t.tri = tri;
-    t.chunk = chunk;
+    r.tri = tri;
     if (remap_rows) {
-      t.remap = static_cast<std::uint32_t>(out.remaps.size());
+      r.remap = static_cast<std::uint32_t>(out.remaps.size());
       out.remaps.push_back({{rows[0], rows[1], rows[2]}});
     } else {
-      t.remap = kNoRemap;
+      r.remap = kNoRemap;
     }
+    out.refs.push_back(r);
     out.tris.push_back(t);
     return true;
   }
@@ -357,7 +356,7 @@ struct FrontEnd {
 template <int L>
 [[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
                                              const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
-                                             std::uint16_t chunk, SetupChunk& out) {
+                                             SetupChunk& out) {
   const bool swapped = f.swap[j] != 0;
   const ScreenVertex& b = swapped ? c0 : b0;
   const ScreenVertex& c = swapped ? b0 : c0;
@@ -365,8 +364,6 @@ template <int L>
   t.X[0] = a.x, t.X[1] = b.x, t.X[2] = c.x;
   t.Y[0] = a.y, t.Y[1] = b.y, t.Y[2] = c.y;
   t.q[0] = a.q, t.q[1] = b.q, t.q[2] = c.q;
-  t.v[0] = idx.x, t.v[1] = swapped ? idx.z : idx.y, t.v[2] = swapped ? idx.y : idx.z;
-  t.e[0] = f.e0[j], t.e[1] = f.e1[j], t.e[2] = f.e2[j];
   t.x0 = static_cast<std::uint16_t>(f.x0[j]), t.x1 = static_cast<std::uint16_t>(f.x1[j]);
   t.y0 = static_cast<std::uint16_t>(f.y0[j]), t.y1 = static_cast<std::uint16_t>(f.y1[j]);
   t.top_left = static_cast<std::uint8_t>(f.top_left[j]);
@@ -376,9 +373,7 @@ template <int L>
   t.z0 = a.z;
   t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
   t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
-  t.tri = tri;
-  t.chunk = chunk;
-  t.remap = kNoRemap;
+  out.refs.push_back({{idx.x, swapped ? idx.z : idx.y, swapped ? idx.y : idx.z}, tri, kNoRemap});
   out.tris.push_back(t);
 }
 
@@ -387,14 +382,15 @@ template <int L>
 // math and IEEE operations without contraction give the same bits in each.
 template <int L>
 [[gnu::always_inline]] inline void setup_chunk_body(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end,
-                                                    std::uint16_t chunk_index, SetupChunk& out) {
+                                                    SetupChunk& out) {
   out.tris.clear();
+  out.refs.clear();
   out.remaps.clear();
   out.clipped = 0;
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
-  Emitter emitter{in, out, chunk_index};
+  Emitter emitter{in, out};
   FlatShader flat{in, {}, {}, 0, 0};
   const bool is_flat = in.shading == Shading::flat;
   FrontEnd<L> fe;
@@ -430,7 +426,7 @@ template <int L>
       if (kind[j] == 1) {
         if (fe.fast[j]) {
           emitted = fe.accept[j] != 0;
-          if (emitted) emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, chunk_index, out);
+          if (emitted) emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out);
         } else {
           ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
           std::uint32_t verts[3] = {v.x, v.y, v.z};
@@ -469,18 +465,16 @@ template <int L>
   bin(in, out);
 }
 
-using SetupFn = void (*)(const SetupInput&, std::uint32_t, std::uint32_t, std::uint16_t, SetupChunk&);
-void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c, SetupChunk& out) {
-  setup_chunk_body<4>(in, b, e, c, out);
+using SetupFn = void (*)(const SetupInput&, std::uint32_t, std::uint32_t, SetupChunk&);
+void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
+  setup_chunk_body<4>(in, b, e, out);
 }
 #if SHADELAB_ISA_DISPATCH
-[[SHADELAB_TARGET_AVX2]] void setup_avx2(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c,
-                                         SetupChunk& out) {
-  setup_chunk_body<8>(in, b, e, c, out);
+[[SHADELAB_TARGET_AVX2]] void setup_avx2(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
+  setup_chunk_body<8>(in, b, e, out);
 }
-[[SHADELAB_TARGET_AVX512]] void setup_avx512(const SetupInput& in, std::uint32_t b, std::uint32_t e, std::uint16_t c,
-                                             SetupChunk& out) {
-  setup_chunk_body<16>(in, b, e, c, out);
+[[SHADELAB_TARGET_AVX512]] void setup_avx512(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
+  setup_chunk_body<16>(in, b, e, out);
 }
 #endif
 
@@ -497,9 +491,8 @@ SetupFn pick_setup() {
 
 }  // namespace
 
-void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
-                 SetupChunk& out) {
-  pick_setup()(in, tri_begin, tri_end, chunk_index, out);
+void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out) {
+  pick_setup()(in, tri_begin, tri_end, out);
 }
 
 }  // namespace shadelab

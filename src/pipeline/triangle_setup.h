@@ -18,19 +18,28 @@
 
 namespace shadelab {
 
-struct TriSetup {
+// What the rasterizer reads of a piece: one cache line. (The edge values at
+// the box's first center are not stored: the rasterizer recomputes them from
+// X, Y in wrapping 32-bit arithmetic, exact for every non-wide piece; this
+// keeps the record at 64 bytes, which at 1M triangles saves a third of the
+// ~65 MB of records a frame writes and reads.)
+struct alignas(64) TriSetup {
   std::int32_t X[3], Y[3];      // snapped window positions, 24.8 fixed point
   std::uint16_t x0, y0, x1, y1; // pixels whose centers may be covered, clamped to the image (inclusive)
-  std::int32_t e[3];            // narrow pieces: E_k at the center of pixel (x0, y0), fill-rule bias included
   float z0, dz1, dz2;           // window depth at P = z0 + E_1(P) dz1 + E_2(P) dz2
   float q[3];                   // 1/w at each vertex
-  std::uint32_t v[3];           // mesh vertices whose varyings are interpolated
-  std::uint32_t tri;            // the input triangle this came from
-  std::uint32_t remap;          // kNoRemap, or index of this piece's ClipRemap in its chunk
-  std::uint16_t chunk;          // chunk holding the remap
   std::uint8_t top_left;        // bit k set: edge k is a top or left edge (owns pixels exactly on it)
   std::uint8_t wide;            // 1: edge values may exceed 32 bits, rasterize with 64-bit integers
   std::uint8_t micro;           // box of <= 2x2 centers: bit i + 2j set if center (x0+i, y0+j) is covered; 0 = general
+};
+static_assert(sizeof(TriSetup) == 64);
+
+// What the resolve stage reads of a piece (same index as its TriSetup): the
+// mesh vertices whose varyings are interpolated, in the piece's order.
+struct PieceRef {
+  std::uint32_t v[3];
+  std::uint32_t tri;    // the input triangle it came from
+  std::uint32_t remap;  // kNoRemap, or index of this piece's ClipRemap in its chunk
 };
 
 // Pixels the rasterizer may evaluate past the right end of a piece's box in
@@ -61,6 +70,7 @@ struct TileGrid {
 // kChunkTriangles * 7 pieces per chunk (a triangle clipped to a 9-gon gives 7).
 struct alignas(64) SetupChunk {  // threads fill neighbouring chunks: keep them on separate cache lines
   std::vector<TriSetup> tris;
+  std::vector<PieceRef> refs;  // refs[i] belongs to tris[i]
   std::vector<ClipRemap> remaps;
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> items;
@@ -90,8 +100,21 @@ struct SetupInput {
   ShadeFn shade;
 };
 
-void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, std::uint16_t chunk_index,
-                 SetupChunk& out);
+void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out);
+
+// E_k at the center of pixel (x0, y0), fill-rule bias included (E - 1 where
+// edge k is not top-left), in wrapping 32-bit arithmetic: exact whenever the
+// value fits in int32, i.e. for every piece that is not `wide`.
+inline std::uint32_t edge_at_box(const TriSetup& s, int k) {
+  const int k1 = k == 2 ? 0 : k + 1;
+  const int k2 = k == 0 ? 2 : k - 1;
+  const std::uint32_t px = static_cast<std::uint32_t>(s.x0) * kSubpixel + kHalfPixel;
+  const std::uint32_t py = static_cast<std::uint32_t>(s.y0) * kSubpixel + kHalfPixel;
+  const std::uint32_t dx = static_cast<std::uint32_t>(s.X[k2]) - static_cast<std::uint32_t>(s.X[k1]);
+  const std::uint32_t dy = static_cast<std::uint32_t>(s.Y[k2]) - static_cast<std::uint32_t>(s.Y[k1]);
+  return dx * (py - static_cast<std::uint32_t>(s.Y[k1])) - dy * (px - static_cast<std::uint32_t>(s.X[k1])) -
+         (((s.top_left >> k) & 1u) ? 0u : 1u);
+}
 
 // The exact edge function at a fixed-point point (64-bit, never overflows
 // for coordinates within the guard band).

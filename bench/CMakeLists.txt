@@ -19,3 +19,5 @@ endif()
 shadelab_bench(bench_table bench_table.cpp)
 shadelab_bench(bench_frame bench_frame.cpp)
 shadelab_bench(bench_golden golden.cpp)
+add_executable(scaling_probe scaling_probe.cpp)  # needs nothing of shadelab
+target_link_libraries(scaling_probe PRIVATE shadelab_flags OpenMP::OpenMP_CXX)

@@ -216,6 +216,8 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
   return s.px0 <= s.px1 && s.py0 <= s.py1;
 }
 
+inline constexpr std::uint32_t kPrefetchAhead = 8;
+
 template <int L, bool Persp>
 [[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count,
                                                     int tile_index, TileBuffers& tile) {
@@ -227,6 +229,10 @@ template <int L, bool Persp>
     const TriSetup* tris = ch.tris.data();
     const std::uint32_t* items = ch.items.data();
     for (std::uint32_t k = begin; k < end; ++k) {
+      // The records of one tile are scattered through the chunk's array:
+      // ask for one a few pieces ahead (its first touch was the hottest
+      // instruction of the tile loop).
+      if (k + kPrefetchAhead < end) __builtin_prefetch(&tris[items[k + kPrefetchAhead]]);
       const std::uint32_t index = items[k];
       const TriSetup& t = tris[index];
       const std::uint32_t id = piece_id(c, index);

@@ -23,7 +23,7 @@
 using namespace shadelab;
 
 int main(int argc, char** argv) {
-  int segments = 224, frames = 1, warmup = 1, threads = 1, w = 1920, h = 1080, tile = 64;
+  int segments = 224, frames = 1, warmup = 1, threads = 1, w = 1920, h = 1080, tile = 128;
   Shading mode = Shading::phong;
   bool cull = false;
   for (int i = 1; i < argc; ++i) {

@@ -49,7 +49,7 @@ struct Prepared {
                            scene.camera.projection(static_cast<float>(kW) / kH) * scene.camera.view(), vp,
                            Shading::phong, &env, &materials, find_illumination("blinn-phong")->shade});
     run_vertex_stage(*vin, vb);
-    grid.tile = 64, grid.tiles_x = (kW + 63) / 64, grid.tiles_y = (kH + 63) / 64;
+    grid.tile = 128, grid.tiles_x = (kW + 127) / 128, grid.tiles_y = (kH + 127) / 128;
     const auto n = static_cast<std::uint32_t>(scene.mesh.triangles.size());
     chunk_count = (n + kChunkTriangles - 1) / kChunkTriangles;
     chunks.resize(chunk_count);

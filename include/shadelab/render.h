@@ -43,7 +43,7 @@ struct RenderSettings {
   Terms terms;
   bool cull_back_faces = false;  // off by default, as in OpenGL
   int threads = 0;               // 0 = all hardware threads, at most kMaxThreads
-  int tile_size = 64;            // pixels per tile side; changes speed, never the image
+  int tile_size = 128;           // pixels per tile side; changes speed, never the image (128 measured fastest at 1080p)
 
   // Teaching switches: both default to the correct behaviour.
   bool perspective_correct = true;  // false = affine (screen-space) interpolation

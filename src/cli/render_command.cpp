@@ -45,7 +45,7 @@ struct RenderArgs {
   SceneFlags scene;  // camera, lights, material, size, lighting (shared with compare)
   NumberFlags text;
   std::optional<float> crease;
-  int threads = 0, frames = 0, tile = 64;
+  int threads = 0, frames = 0, tile = 128;
   bool no_renormalize = false;
   Limits limits;
 };
@@ -273,7 +273,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", args->text.frames, "benchmark: render N more frames after a warm-up, print a JSON line");
   cmd->add_option("--depth", args->depth_out, "also write window depth as a one-channel PFM");
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
-  cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (speed only; the image does not change)");
+  cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (default 128; speed only, the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
   cmd->add_option("--crease-angle", args->text.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");

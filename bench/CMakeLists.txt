@@ -19,5 +19,7 @@ endif()
 shadelab_bench(bench_table bench_table.cpp)
 shadelab_bench(bench_frame bench_frame.cpp)
 shadelab_bench(bench_golden golden.cpp)
+shadelab_bench(bench_obj_load obj_load.cpp)
+target_link_libraries(bench_obj_load PRIVATE tinyobjloader::tinyobjloader)
 add_executable(scaling_probe scaling_probe.cpp)  # needs nothing of shadelab
 target_link_libraries(scaling_probe PRIVATE shadelab_flags OpenMP::OpenMP_CXX)

@@ -282,7 +282,7 @@ struct FrontEnd {
   alignas(64) std::int32_t fast[L];    // -1: the results below are exact for this lane
   alignas(64) std::int32_t accept[L];  // -1: emit it (only meaningful where fast)
   alignas(64) std::int32_t swap[L];    // -1: vertices 1 and 2 swapped for a positive area
-  alignas(64) std::int32_t area[L], x0[L], x1[L], y0[L], y1[L], e0[L], e1[L], e2[L], top_left[L], micro[L];
+  alignas(64) std::int32_t area[L], x0[L], x1[L], y0[L], y1[L], top_left[L], micro[L];
 
   template <class V>
   [[gnu::always_inline]] static V load(const std::int32_t* p) {
@@ -310,10 +310,12 @@ struct FrontEnd {
     const I Y1 = vmin((ymax - kHalfPixel) >> kSubpixelBits, zero + (height - 1));
     const I ext = vmax(xmax - xmin, ymax - ymin);
     store(fast, ext <= 30000);
-    // Products in wrapping unsigned lanes: exact where `fast` holds, and
-    // free of overflow (undefined for signed) where it does not.
-    const auto mul = [](I a, I b) { return (I)((U)a * (U)b); };
-    const I ar = mul(Cx0 - Bx0, Ay - By0) - mul(Cy0 - By0, Ax - Bx0);
+    // Coordinates and their differences fit easily (|x| < 2^25 within the
+    // guard band); products and their sums are formed in wrapping unsigned
+    // lanes: exact where `fast` holds, and free of signed overflow (undefined
+    // behaviour, which UBSan reports) for the big triangles where it does not.
+    const auto mul = [](I a, I b) { return (U)a * (U)b; };
+    const I ar = (I)(mul(Cx0 - Bx0, Ay - By0) - mul(Cy0 - By0, Ax - Bx0));
     const I neg = ar < 0;
     I ok = (X0 <= X1) & (Y0 <= Y1) & (ar != 0);
     if (cull) ok &= (ar <= 0);
@@ -326,15 +328,15 @@ struct FrontEnd {
     const I tl2 = (dy2 < 0) | ((dy2 == 0) & (dx2 > 0));
     const I px = X0 * kSubpixel + kHalfPixel, py = Y0 * kSubpixel + kHalfPixel;
     // E_k at the center of (x0, y0), minus 1 where the edge is not top-left (~tl: 0 or -1)
-    const I E0 = mul(dx0, py - By) - mul(dy0, px - Bx) + ~tl0;
-    const I E1 = mul(dx1, py - Cy) - mul(dy1, px - Cx) + ~tl1;
-    const I E2 = mul(dx2, py - Ay) - mul(dy2, px - Ax) + ~tl2;
+    const I E0 = (I)(mul(dx0, py - By) - mul(dy0, px - Bx) + (U)~tl0);
+    const I E1 = (I)(mul(dx1, py - Cy) - mul(dy1, px - Cx) + (U)~tl1);
+    const I E2 = (I)(mul(dx2, py - Ay) - mul(dy2, px - Ax) + (U)~tl2);
     // Boxes of at most 2x2 centers: coverage of each, as the rasterizer decides it.
     const I tiny = ((X1 - X0) <= 1) & ((Y1 - Y0) <= 1);
     const I wide_x = X1 > X0, wide_y = Y1 > Y0;
-    const I sx0 = mul(zero - dy0, zero + kSubpixel), sy0 = mul(dx0, zero + kSubpixel);
-    const I sx1 = mul(zero - dy1, zero + kSubpixel), sy1 = mul(dx1, zero + kSubpixel);
-    const I sx2 = mul(zero - dy2, zero + kSubpixel), sy2 = mul(dx2, zero + kSubpixel);
+    const I sx0 = (I)mul(zero - dy0, zero + kSubpixel), sy0 = (I)mul(dx0, zero + kSubpixel);
+    const I sx1 = (I)mul(zero - dy1, zero + kSubpixel), sy1 = (I)mul(dx1, zero + kSubpixel);
+    const I sx2 = (I)mul(zero - dy2, zero + kSubpixel), sy2 = (I)mul(dx2, zero + kSubpixel);
     const auto add = [](I a, I b) { return (I)((U)a + (U)b); };
     const I c00 = (E0 | E1 | E2) >= 0;
     const I c10 = wide_x & ((add(E0, sx0) | add(E1, sx1) | add(E2, sx2)) >= 0);
@@ -344,9 +346,8 @@ struct FrontEnd {
     ok &= ~(tiny & (m == 0));  // a tiny piece covering no center is dropped
     store(accept, ok);
     store(swap, neg);
-    store(area, neg ? zero - ar : ar);
+    store(area, neg ? (I)((U)zero - (U)ar) : ar);
     store(x0, X0), store(x1, X1), store(y0, Y0), store(y1, Y1);
-    store(e0, E0), store(e1, E1), store(e2, E2);
     store(top_left, (tl0 & 1) | (tl1 & 2) | (tl2 & 4));
     store(micro, m);
   }

@@ -70,20 +70,28 @@ int main(int argc, char** argv) {
               path.c_str(), sphere.triangles.size(), sphere.positions.size(), static_cast<double>(bytes) / 1e6, runs);
   std::vector<double> tiny, tiny_nt, ours;
   std::size_t check = 0;
-  for (int r = 0; r < runs + 1; ++r) {  // run 0 warms the page cache and the allocator
-    auto t0 = std::chrono::steady_clock::now();
-    check += tinyobj_parse(path, true);
-    const double a = ms_since(t0);
-    t0 = std::chrono::steady_clock::now();
-    check += tinyobj_parse(path, false);
-    const double b = ms_since(t0);
-    t0 = std::chrono::steady_clock::now();
-    const ObjLoadResult res = load_obj(path);
-    const double c = ms_since(t0);
-    if (res.mesh.triangles.size() != sphere.triangles.size() || res.mesh.normals.size() != res.mesh.positions.size()) {
-      std::fprintf(stderr, "load_obj returned %zu triangles, %zu normals\n", res.mesh.triangles.size(),
-                   res.mesh.normals.size());
-      return 1;
+  // The three loaders take turns, in a rotating order: whichever runs right
+  // after another big parse inherits its freed heap, which changes its time.
+  for (int r = 0; r < runs + 1; ++r) {  // round 0 warms the page cache and the allocator
+    double a = 0, b = 0, c = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int which = (k + r) % 3;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (which == 0) {
+        check += tinyobj_parse(path, true);
+        a = ms_since(t0);
+      } else if (which == 1) {
+        check += tinyobj_parse(path, false);
+        b = ms_since(t0);
+      } else {
+        const ObjLoadResult res = load_obj(path);
+        c = ms_since(t0);
+        if (res.mesh.triangles.size() != sphere.triangles.size() || res.mesh.normals.size() != res.mesh.positions.size()) {
+          std::fprintf(stderr, "load_obj returned %zu triangles, %zu normals\n", res.mesh.triangles.size(),
+                       res.mesh.normals.size());
+          return 1;
+        }
+      }
     }
     if (r == 0) continue;
     tiny.push_back(a), tiny_nt.push_back(b), ours.push_back(c);

@@ -6,10 +6,11 @@
 //   gouraud the interpolated vertex colors
 //   phong   the illumination model on the interpolated, renormalized normal
 //
-// Two passes per tile: first depth, coverage and the background color for
-// every pixel (straight copies), collecting the visible pixels; then only the
-// visible ones, in batches of kShadeBatch: barycentrics, interpolation and
-// normalization in lanes (vectorized), then the illumination model.
+// Three passes per tile: (1) the background into a tile color buffer and the
+// list of visible pixels; (2) only the visible ones, in batches of
+// kShadeBatch: barycentrics, interpolation and normalization in lanes
+// (vectorized), then the illumination model, into the tile buffer; (3) depth,
+// coverage and colors to the frame, row by row, with streaming stores.
 #pragma once
 #include <vector>
 

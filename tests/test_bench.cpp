@@ -277,18 +277,11 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
 
 TEST_F(BenchCli, UsageErrorsExitTwoAndMissingModelsThree) {
   EXPECT_EQ(run_shell("bench --quick").code, 2) << "--out is required";
-  EXPECT_EQ(run_shell("bench --preset nope --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --preset default --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --modes mask --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --levels 2 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --rigs nope --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --sizes 0x5 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --chart c.pdf --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --frames 0 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --bogus --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --threads 100000 --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --target-rmse nan --out " + p("o")).code, 2);
-  EXPECT_EQ(run_shell("bench --quick --highlight-threshold nan --out " + p("o")).code, 2);
+  for (const char* bad : {"--preset nope", "--quick --preset default", "--quick --modes mask", "--quick --levels 2",
+                          "--quick --rigs nope", "--quick --sizes 0x5", "--quick --chart c.pdf", "--quick --frames 0",
+                          "--quick --bogus", "--quick --threads 100000", "--quick --target-rmse nan",
+                          "--quick --highlight-threshold nan"})
+    EXPECT_EQ(run_shell(std::string("bench ") + bad + " --out " + p("o")).code, 2) << bad;
   EXPECT_EQ(run_shell("bench --quick --model " + p("missing.obj") + " --out " + p("o")).code, 3);
   EXPECT_FALSE(fs::exists(p("o")));
 }

@@ -116,6 +116,24 @@ inline std::atomic<int>& kernel_isa_slot() {
 
 inline KernelIsa kernel_isa() { return static_cast<KernelIsa>(detail::kernel_isa_slot().load(std::memory_order_relaxed)); }
 
+// The variant of a kernel for the current instruction set, one function
+// pointer per variant: SHADELAB_PICK_KERNEL(f_baseline, f_avx2, f_avx512).
+// (In builds without dispatch only the baseline variant exists.)
+template <class Fn>
+Fn pick_kernel(Fn baseline, [[maybe_unused]] Fn avx2, [[maybe_unused]] Fn avx512) {
+  switch (kernel_isa()) {
+    case KernelIsa::avx512: return avx512;
+    case KernelIsa::avx2: return avx2;
+    case KernelIsa::baseline: break;
+  }
+  return baseline;
+}
+#if SHADELAB_ISA_DISPATCH
+#define SHADELAB_PICK_KERNEL(baseline, avx2, avx512) ::shadelab::pick_kernel(&baseline, &avx2, &avx512)
+#else
+#define SHADELAB_PICK_KERNEL(baseline, avx2, avx512) (&baseline)
+#endif
+
 // Forces a variant (for tests: every variant must give the same bits). A
 // variant the CPU lacks is clamped to the best one it has; returns the one set.
 inline KernelIsa set_kernel_isa(KernelIsa isa) {

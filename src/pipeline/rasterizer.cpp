@@ -272,14 +272,7 @@ template <bool Persp>
 
 template <bool Persp>
 TileFn pick() {
-#if SHADELAB_ISA_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return &raster_tile_avx512<Persp>;
-    case KernelIsa::avx2: return &raster_tile_avx2<Persp>;
-    case KernelIsa::baseline: break;
-  }
-#endif
-  return &raster_tile_baseline<Persp>;
+  return SHADELAB_PICK_KERNEL(raster_tile_baseline<Persp>, raster_tile_avx2<Persp>, raster_tile_avx512<Persp>);
 }
 
 }  // namespace

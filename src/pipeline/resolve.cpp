@@ -76,16 +76,7 @@ void bary_baseline(const TileBuffers& tile, const std::uint32_t* ti, int n, Inte
   bary_body(tile, ti, n, ib);
 }
 #endif
-BaryFn pick_bary() {
-#if SHADELAB_ISA_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return &bary_avx512;
-    case KernelIsa::avx2: return &bary_avx2;
-    case KernelIsa::baseline: break;
-  }
-#endif
-  return &bary_baseline;
-}
+BaryFn pick_bary() { return SHADELAB_PICK_KERNEL(bary_baseline, bary_avx2, bary_avx512); }
 
 template <int Kind>  // 0 color, 1 phong, 2 phong renormalized
 [[gnu::always_inline]] inline void interp_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
@@ -113,14 +104,7 @@ template <int Kind>
 
 template <int Kind>
 InterpFn pick_interp() {
-#if SHADELAB_ISA_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return &interp_avx512<Kind>;
-    case KernelIsa::avx2: return &interp_avx2<Kind>;
-    case KernelIsa::baseline: break;
-  }
-#endif
-  return &interp_baseline<Kind>;
+  return SHADELAB_PICK_KERNEL(interp_baseline<Kind>, interp_avx2<Kind>, interp_avx512<Kind>);
 }
 
 // The true normal of the input triangle, for pixels whose interpolated

@@ -479,16 +479,7 @@ void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, Setu
 }
 #endif
 
-SetupFn pick_setup() {
-#if SHADELAB_ISA_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return &setup_avx512;
-    case KernelIsa::avx2: return &setup_avx2;
-    case KernelIsa::baseline: break;
-  }
-#endif
-  return &setup_baseline;
-}
+SetupFn pick_setup() { return SHADELAB_PICK_KERNEL(setup_baseline, setup_avx2, setup_avx512); }
 
 }  // namespace
 

@@ -125,16 +125,7 @@ void transform_baseline(const VertexStageInput& in, VertexBuffers& out, std::siz
 }
 #endif
 
-TransformFn pick_transform() {
-#if SHADELAB_ISA_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::avx512: return &transform_avx512;
-    case KernelIsa::avx2: return &transform_avx2;
-    case KernelIsa::baseline: break;
-  }
-#endif
-  return &transform_baseline;
-}
+TransformFn pick_transform() { return SHADELAB_PICK_KERNEL(transform_baseline, transform_avx2, transform_avx512); }
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_shell.h"
+#include "scratch.h"
 #include "shadelab/bench.h"
 #include "shadelab/contact_sheet.h"
 #include "shadelab/error.h"
@@ -26,16 +27,11 @@ using namespace shadelab;
 
 using shadelab::testing::run_shell;
 using shadelab::testing::ShellRun;
+using shadelab::testing::read_file;
 
 namespace {
 
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> f;
@@ -52,20 +48,8 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 std::string model(const std::string& name) { return (fs::path(SHADELAB_SOURCE_DIR) / "models" / name).string(); }
 
-class TempDir : public ::testing::Test {
- protected:
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("shadelab_bench_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string p(const std::string& name) const { return (dir / name).string(); }
-};
-
-using BenchCli = TempDir;
-using CompareCli = TempDir;
+using BenchCli = shadelab::testing::ScratchDirTest;
+using CompareCli = shadelab::testing::ScratchDirTest;
 
 BenchConfig tiny_config() {
   BenchConfig c;
@@ -230,7 +214,7 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
                            model("cube.obj") + " --out " + p("out") + " --chart " + p("chart.svg"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("[ 21/21]"), std::string::npos) << "one progress line per point when stderr is not a terminal";
-  const std::string csv = slurp(dir / "out" / "results.csv");
+  const std::string csv = read_file(dir / "out" / "results.csv");
   const auto header = split_csv_line(csv.substr(0, csv.find('\n')));
   for (const char* col : {"shape", "mode", "triangles", "width", "height", "ms_median", "ms_min", "ms_max", "rmse", "max_abs", "psnr_db",
                           "ms_vertex", "ms_setup", "ms_raster", "ms_shade", "covered_pixels", "pixels_shaded", "highlight_rmse"})
@@ -257,7 +241,7 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
   EXPECT_EQ(rows, 2 * 3 * 3 + 3);
   EXPECT_EQ(model_rows, 3);
 
-  const auto j = nlohmann::json::parse(slurp(dir / "out" / "results.json"));
+  const auto j = nlohmann::json::parse(read_file(dir / "out" / "results.json"));
   EXPECT_EQ(j["preset"], "quick");
   EXPECT_EQ(j["machine"]["threads"], 1);
   EXPECT_NE(j["command"].get<std::string>().find("bench --quick"), std::string::npos);
@@ -272,7 +256,7 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
   EXPECT_TRUE(fs::exists(dir / "out" / "charts")) << "two shapes: per-combination charts";
   EXPECT_TRUE(fs::exists(p("chart.svg")));
   EXPECT_TRUE(fs::exists(p("chart_triangles.svg")));
-  EXPECT_NE(slurp(p("chart.svg")).find("Pareto front"), std::string::npos);
+  EXPECT_NE(read_file(p("chart.svg")).find("Pareto front"), std::string::npos);
 }
 
 TEST_F(BenchCli, UsageErrorsExitTwoAndMissingModelsThree) {
@@ -367,7 +351,7 @@ TEST(CompareSheet, SvgEmbedsEveryPanelAndEveryCaption) {
 TEST_F(CompareCli, ShapeSheetHasModesExactAndHeatmapCaptions) {
   const ShellRun r = run_shell("compare --shape sphere:0,0,0,1 --levels 8 --size 48x36 --threads 1 -o " + p("s.svg"));
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::string svg = slurp(p("s.svg"));
+  const std::string svg = read_file(p("s.svg"));
   for (const char* t : {"flat", "Gouraud", "Phong", "L8: 48 triangles", "exact (ray cast)", "|flat - exact|", "|Gouraud - exact|",
                         "|Phong - exact|"})
     EXPECT_NE(svg.find(std::string(">") + t + "</text>"), std::string::npos) << t;
@@ -389,7 +373,7 @@ TEST_F(CompareCli, PngSheetWithSsaaAndTermsSequence) {
   EXPECT_GT(im.width, 4 * 40);
   // Same scene via the SVG writer: panels are at --size, not the super-sampled size.
   ASSERT_EQ(run_shell("compare " + model("sphere_16x8.obj") + " --modes gouraud --ssaa 3 --size 40x30 -o " + p("t.svg")).code, 0);
-  EXPECT_NE(slurp(p("t.svg")).find("width=\"40\" height=\"30\""), std::string::npos);
+  EXPECT_NE(read_file(p("t.svg")).find("width=\"40\" height=\"30\""), std::string::npos);
 }
 
 TEST_F(CompareCli, UsageErrorsExitTwoAndMissingInputThree) {

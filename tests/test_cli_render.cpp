@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli_shell.h"
+#include "scratch.h"
 #include "shadelab/image_io.h"
 
 namespace fs = std::filesystem;
@@ -20,16 +21,8 @@ using shadelab::testing::ShellRun;
 namespace {
 
 
-class CliRender : public ::testing::Test {
+class CliRender : public shadelab::testing::ScratchDirTest {
  protected:
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("shadelab_cli_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string p(const std::string& name) const { return (dir / name).string(); }
   std::string model(const std::string& name) const { return (fs::path(SHADELAB_SOURCE_DIR) / "models" / name).string(); }
 };
 

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "corpus/run_cli.h"
+#include "scratch.h"
 #include "shadelab/error.h"
 #include "shadelab/image_io.h"
 #include "shadelab/obj_loader.h"
@@ -30,6 +31,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using shadelab::testing::CliResult;
 using shadelab::testing::run_cli;
+using shadelab::testing::read_file;
 
 namespace {
 
@@ -57,10 +59,6 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
   return s;
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Everything under `dir` (names relative to it) with its bytes; symlinks by target.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {

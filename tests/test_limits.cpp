@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "corpus/run_cli.h"
+#include "scratch.h"
 #include "shadelab/image_io.h"
 #include "shadelab/generators.h"
 #include "shadelab/limits.h"
@@ -25,17 +26,8 @@ using shadelab::testing::run_cli;
 
 namespace {
 
-class CliLimits : public ::testing::Test {
+class CliLimits : public shadelab::testing::ScratchDirTest {
  protected:
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("shadelab-limits-" + std::to_string(::getpid()) + "-" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string p(const std::string& name) const { return (dir / name).string(); }
   std::string write(const std::string& name, const std::string& text) const {
     std::ofstream(p(name), std::ios::binary) << text;
     return p(name);

@@ -8,16 +8,11 @@
 
 #include <unistd.h>
 
+#include "scratch.h"
+
 namespace fs = std::filesystem;
 
-namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-}  // namespace
+using shadelab::testing::read_file;
 
 TEST(Models, CommittedFilesMatchTheGenerator) {
   const fs::path models = fs::path(SHADELAB_SOURCE_DIR) / "models";
@@ -33,7 +28,7 @@ TEST(Models, CommittedFilesMatchTheGenerator) {
     const fs::path out = tmp / entry.path().filename();
     const std::string cmd = std::string(SHADELAB_CLI) + " " + first.substr(11) + " -o " + out.string() + " 2>/dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    EXPECT_EQ(slurp(out), slurp(entry.path())) << entry.path() << " differs from: " << cmd;
+    EXPECT_EQ(read_file(out), read_file(entry.path())) << entry.path() << " differs from: " << cmd;
     ++checked;
   }
   fs::remove_all(tmp);

@@ -4,8 +4,9 @@
 // against an independent 64-bit evaluation written in the test, for every
 // instruction-set variant, on random triangles from sub-pixel slivers to
 // ~400 pixels (both sides of the threshold), both windings, culling on and
-// off: every field of every record, and exactly the triangles that cover a
-// pixel center are kept.
+// off: every field of every record, and exactly the triangles setup must
+// keep (a non-empty box of pixel centers; for boxes of at most 2x2 centers,
+// at least one covered).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,9 +65,6 @@ Expected expect(const ScreenVertex* s, glm::uvec3 idx, int w, int h, bool cull) 
   };
   std::int64_t e[3];
   inside(r.x0, r.y0, e);
-  bool any = false;
-  for (int py = r.y0; py <= r.y1 && !any; ++py)
-    for (int px = r.x0; px <= r.x1 && !any; ++px) any = inside(px, py, nullptr);
   if (r.x1 - r.x0 <= 1 && r.y1 - r.y0 <= 1) {
     for (int j = 0; j <= r.y1 - r.y0; ++j)
       for (int i = 0; i <= r.x1 - r.x0; ++i)
@@ -77,7 +75,6 @@ Expected expect(const ScreenVertex* s, glm::uvec3 idx, int w, int h, bool cull) 
   r.kept = true;
   for (int k = 0; k < 3; ++k) r.X[k] = static_cast<std::int32_t>(X[k]), r.Y[k] = static_cast<std::int32_t>(Y[k]), r.v[k] = v[k];
   for (int k = 0; k < 3; ++k) r.e[k] = static_cast<std::int32_t>(e[k]);
-  (void)any;
   return r;
 }
 
@@ -140,7 +137,7 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
           ASSERT_GE(ref.tri, prev) << "records out of input order";
           prev = ref.tri;
           const Expected& e = want[ref.tri];
-          ASSERT_TRUE(e.kept) << "triangle " << ref.tri << " kept but covers no center (or is culled)";
+          ASSERT_TRUE(e.kept) << "triangle " << ref.tri << " kept but should be dropped (empty box, no covered center, zero area or culled)";
           seen[ref.tri] = true;
           for (int k = 0; k < 3; ++k) {
             EXPECT_EQ(t.X[k], e.X[k]) << ref.tri;

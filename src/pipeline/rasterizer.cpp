@@ -132,6 +132,21 @@ template <int L, bool Persp>
   return fragments;
 }
 
+// One pixel of the scalar paths: depth test LESS, then the piece id and the
+// barycentric numerators (E_k / w_k, or E_k for affine interpolation), as
+// the lane loop stores them. Returns 1 for a fragment that passed.
+[[gnu::always_inline]] inline std::uint64_t depth_test(const TriSetup& t, TileBuffers& tile, std::size_t i,
+                                                       std::uint32_t id, float z, float f0, float f1, float f2,
+                                                       bool persp) {
+  if (!(z < tile.depth[i])) return 0;
+  tile.depth[i] = z;
+  tile.vis[i] = id;
+  tile.w0[i] = persp ? f0 * t.q[0] : f0;
+  tile.w1[i] = persp ? f1 * t.q[1] : f1;
+  tile.w2[i] = persp ? f2 * t.q[2] : f2;
+  return 1;
+}
+
 // Tiny pieces whose covered centers (at most 4) setup already found: the
 // same edge values, depth and weights as raster_narrow, one center at a time.
 template <bool Persp>
@@ -160,14 +175,7 @@ template <bool Persp>
     const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
     const std::size_t idx = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
                             static_cast<std::size_t>(x - tile.x0);
-    if (z < tile.depth[idx]) {
-      tile.depth[idx] = z;
-      tile.vis[idx] = id;
-      tile.w0[idx] = Persp ? f0 * t.q[0] : f0;
-      tile.w1[idx] = Persp ? f1 * t.q[1] : f1;
-      tile.w2[idx] = Persp ? f2 * t.q[2] : f2;
-      ++fragments;
-    }
+    fragments += depth_test(t, tile, idx, id, z, f0, f1, f2, Persp);
   }
   return fragments;
 }
@@ -193,15 +201,7 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
         const float f1 = static_cast<float>(e1 - bias[1]), f2 = static_cast<float>(e2 - bias[2]);
         const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
         const std::size_t i = base + static_cast<std::size_t>(x - tile.x0);
-        if (z < tile.depth[i]) {
-          const float f0 = static_cast<float>(e0 - bias[0]);
-          tile.depth[i] = z;
-          tile.vis[i] = id;
-          tile.w0[i] = persp ? f0 * t.q[0] : f0;
-          tile.w1[i] = persp ? f1 * t.q[1] : f1;
-          tile.w2[i] = persp ? f2 * t.q[2] : f2;
-          ++fragments;
-        }
+        fragments += depth_test(t, tile, i, id, z, static_cast<float>(e0 - bias[0]), f1, f2, persp);
       }
       e0 += step_x[0], e1 += step_x[1], e2 += step_x[2];
     }

@@ -113,14 +113,17 @@ void BM_RasterAllTiles(benchmark::State& state) {
   std::uint64_t fragments = 0;
   for (auto _ : state) {
     for (int t = 0; t < p.grid.count(); ++t) {
-      const int x0 = (t % p.grid.tiles_x) * 64, y0 = (t / p.grid.tiles_x) * 64;
-      tile.reset(x0, y0, std::min(64, kW - x0), std::min(64, kH - y0), 64);
+      const int ts = p.grid.tile, x0 = (t % p.grid.tiles_x) * ts, y0 = (t / p.grid.tiles_x) * ts;
+      tile.reset(x0, y0, std::min(ts, kW - x0), std::min(ts, kH - y0), ts);
       tile.fragments = 0;
       rasterize_tile(p.chunks, p.chunk_count, t, tile, true);
       fragments += tile.fragments;
     }
   }
   set_kernel_isa(best_kernel_isa());
+  // A tile geometry that disagrees with the binning rasterizes nothing (this
+  // benchmark once timed empty tiles): refuse to report such a run.
+  if (fragments == 0) state.SkipWithError("no fragments: tiles do not match the binning grid");
   state.counters["fragments/frame"] = static_cast<double>(fragments) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_RasterAllTiles)

@@ -8,6 +8,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if SHADELAB_ISA_DISPATCH
+#include <immintrin.h>
+#endif
 #include <type_traits>
 
 namespace shadelab {
@@ -21,22 +24,91 @@ struct InterpBatch {
   alignas(64) std::int32_t o0[kShadeBatch], o1[kShadeBatch], o2[kShadeBatch];
 };
 
-// a = b0 a0 + b1 a1 + b2 a2 for attribute c of every pixel (the same float
-// operations, in the same order, as glm's b.x * a0 + b.y * a1 + b.z * a2).
-[[gnu::always_inline]] inline void interpolate_attr(const InterpBatch& ib, const float* var, int c, int n,
+// a = b0 a0 + b1 a1 + b2 a2 for attribute c of pixels [j0, n) (the same
+// float operations, in the same order, as glm's b.x * a0 + b.y * a1 + b.z * a2).
+[[gnu::always_inline]] inline void interpolate_attr(const InterpBatch& ib, const float* var, int c, int j0, int n,
                                                      float* __restrict out) {
   const float* __restrict vc = var + c;
-  for (int j = 0; j < n; ++j) out[j] = ib.b0[j] * vc[ib.o0[j]] + ib.b1[j] * vc[ib.o1[j]] + ib.b2[j] * vc[ib.o2[j]];
+  for (int j = j0; j < n; ++j) out[j] = ib.b0[j] * vc[ib.o0[j]] + ib.b1[j] * vc[ib.o1[j]] + ib.b2[j] * vc[ib.o2[j]];
 }
 
+// The same sums, a whole vertex at a time: a vertex's varyings are one
+// aligned vector (see VertexBuffers), so a pixel costs three vector loads and
+// five vector operations instead of one scalar load per attribute and vertex
+// (18 for phong); a transpose then turns pixels-by-attributes into the
+// batch's attribute arrays. Same operations per float, so the same bits.
+// SSE2 (baseline x86-64): gouraud's 4-float vertices, 4 pixels per step.
+#if defined(__SSE2__)
+[[gnu::always_inline]] inline __m128 lerp_vertex4(const InterpBatch& ib, const float* var, int j) {
+  const __m128 a = _mm_load_ps(var + ib.o0[j]), b = _mm_load_ps(var + ib.o1[j]), c = _mm_load_ps(var + ib.o2[j]);
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(ib.b0[j]), a), _mm_mul_ps(_mm_set1_ps(ib.b1[j]), b)),
+                    _mm_mul_ps(_mm_set1_ps(ib.b2[j]), c));
+}
+// Returns the first pixel not done (a multiple of 4).
+[[gnu::always_inline]] inline int interp_color_vec(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    const __m128 p0 = lerp_vertex4(ib, var, j), p1 = lerp_vertex4(ib, var, j + 1);
+    const __m128 p2 = lerp_vertex4(ib, var, j + 2), p3 = lerp_vertex4(ib, var, j + 3);
+    const __m128 lo01 = _mm_unpacklo_ps(p0, p1), lo23 = _mm_unpacklo_ps(p2, p3);  // r0 r1 g0 g1, r2 r3 g2 g3
+    const __m128 hi01 = _mm_unpackhi_ps(p0, p1), hi23 = _mm_unpackhi_ps(p2, p3);  // b0 b1 _ _, b2 b3 _ _
+    _mm_store_ps(sb.r + j, _mm_movelh_ps(lo01, lo23));
+    _mm_store_ps(sb.g + j, _mm_movehl_ps(lo23, lo01));
+    _mm_store_ps(sb.b + j, _mm_movelh_ps(hi01, hi23));
+  }
+  return j;
+}
+#else
+inline int interp_color_vec(const InterpBatch&, const float*, int, ShadeBatch&) { return 0; }
+#endif
+
+#if SHADELAB_ISA_DISPATCH
+// AVX (in the AVX2 and AVX-512 variants only): phong's 8-float vertices,
+// 8 pixels per step. Returns the first pixel not done (a multiple of 8).
+[[gnu::target("avx"), gnu::always_inline]] inline __m256 lerp_vertex8(const InterpBatch& ib, const float* var,
+                                                                      int j) {
+  const __m256 a = _mm256_load_ps(var + ib.o0[j]), b = _mm256_load_ps(var + ib.o1[j]),
+               c = _mm256_load_ps(var + ib.o2[j]);
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(ib.b0[j]), a), _mm256_mul_ps(_mm256_set1_ps(ib.b1[j]), b)),
+                       _mm256_mul_ps(_mm256_set1_ps(ib.b2[j]), c));
+}
+[[gnu::target("avx"), gnu::always_inline]] inline int interp_phong_vec(const InterpBatch& ib, const float* var, int n,
+                                                                       ShadeBatch& sb) {
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    __m256 p[8];
+    for (int k = 0; k < 8; ++k) p[k] = lerp_vertex8(ib, var, j + k);  // pixel k: px py pz nx ny nz 0 0
+    // 8x8 transpose, keeping the six attribute rows.
+    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
+    const __m256 t4 = _mm256_unpacklo_ps(p[4], p[5]), t5 = _mm256_unpackhi_ps(p[4], p[5]);
+    const __m256 t6 = _mm256_unpacklo_ps(p[6], p[7]), t7 = _mm256_unpackhi_ps(p[6], p[7]);
+    // s_a: attribute a (low 128 bits) and a + 4 (high) of 4 pixels
+    const __m256 s0 = _mm256_shuffle_ps(t0, t2, 0x44), s1 = _mm256_shuffle_ps(t0, t2, 0xEE);
+    const __m256 s2 = _mm256_shuffle_ps(t1, t3, 0x44), s3 = _mm256_shuffle_ps(t1, t3, 0xEE);
+    const __m256 s4 = _mm256_shuffle_ps(t4, t6, 0x44), s5 = _mm256_shuffle_ps(t4, t6, 0xEE);
+    const __m256 s6 = _mm256_shuffle_ps(t5, t7, 0x44), s7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+    _mm256_store_ps(sb.px + j, _mm256_permute2f128_ps(s0, s4, 0x20));
+    _mm256_store_ps(sb.py + j, _mm256_permute2f128_ps(s1, s5, 0x20));
+    _mm256_store_ps(sb.pz + j, _mm256_permute2f128_ps(s2, s6, 0x20));
+    _mm256_store_ps(sb.nx + j, _mm256_permute2f128_ps(s3, s7, 0x20));
+    _mm256_store_ps(sb.ny + j, _mm256_permute2f128_ps(s0, s4, 0x31));
+    _mm256_store_ps(sb.nz + j, _mm256_permute2f128_ps(s1, s5, 0x31));
+  }
+  return j;
+}
+#endif
+
+// Pixels [j0, n) attribute by attribute (the ones a vector prefix left).
 template <bool Renormalize>
-[[gnu::always_inline]] inline void interp_phong_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interpolate_attr(ib, var, 0, n, sb.px);
-  interpolate_attr(ib, var, 1, n, sb.py);
-  interpolate_attr(ib, var, 2, n, sb.pz);
-  interpolate_attr(ib, var, 3, n, sb.nx);
-  interpolate_attr(ib, var, 4, n, sb.ny);
-  interpolate_attr(ib, var, 5, n, sb.nz);
+[[gnu::always_inline]] inline void interp_phong_body(const InterpBatch& ib, const float* var, int j0, int n,
+                                                     ShadeBatch& sb) {
+  interpolate_attr(ib, var, 0, j0, n, sb.px);
+  interpolate_attr(ib, var, 1, j0, n, sb.py);
+  interpolate_attr(ib, var, 2, j0, n, sb.pz);
+  interpolate_attr(ib, var, 3, j0, n, sb.nx);
+  interpolate_attr(ib, var, 4, j0, n, sb.ny);
+  interpolate_attr(ib, var, 5, j0, n, sb.nz);
   if constexpr (Renormalize) {
     for (int j = 0; j < n; ++j) {
       const vec3 nrm = safe_normalize(vec3(sb.nx[j], sb.ny[j], sb.nz[j]));
@@ -45,10 +117,11 @@ template <bool Renormalize>
   }
 }
 
-[[gnu::always_inline]] inline void interp_color_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interpolate_attr(ib, var, 0, n, sb.r);
-  interpolate_attr(ib, var, 1, n, sb.g);
-  interpolate_attr(ib, var, 2, n, sb.b);
+[[gnu::always_inline]] inline void interp_color_body(const InterpBatch& ib, const float* var, int j0, int n,
+                                                     ShadeBatch& sb) {
+  interpolate_attr(ib, var, 0, j0, n, sb.r);
+  interpolate_attr(ib, var, 1, j0, n, sb.g);
+  interpolate_attr(ib, var, 2, j0, n, sb.b);
 }
 
 using InterpFn = void (*)(const InterpBatch&, const float*, int, ShadeBatch&);
@@ -79,26 +152,27 @@ void bary_baseline(const TileBuffers& tile, const std::uint32_t* ti, int n, Inte
 BaryFn pick_bary() { return SHADELAB_PICK_KERNEL(bary_baseline, bary_avx2, bary_avx512); }
 
 template <int Kind>  // 0 color, 1 phong, 2 phong renormalized
-[[gnu::always_inline]] inline void interp_body(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  if constexpr (Kind == 0) interp_color_body(ib, var, n, sb);
-  if constexpr (Kind == 1) interp_phong_body<false>(ib, var, n, sb);
-  if constexpr (Kind == 2) interp_phong_body<true>(ib, var, n, sb);
+[[gnu::always_inline]] inline void interp_body(const InterpBatch& ib, const float* var, int j0, int n, ShadeBatch& sb) {
+  if constexpr (Kind == 0) interp_color_body(ib, var, j0, n, sb);
+  if constexpr (Kind == 1) interp_phong_body<false>(ib, var, j0, n, sb);
+  if constexpr (Kind == 2) interp_phong_body<true>(ib, var, j0, n, sb);
 }
 
 template <int Kind>
 void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, n, sb);
+  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : 0, n, sb);
 }
 #if SHADELAB_ISA_DISPATCH
-// (Hardware gathers were tried here: fewer instructions, but slower on this
-// CPU than the compiler's scalar-load emulation, so the plain loops stay.)
+// (Hardware gathers were tried per attribute: fewer instructions, but slower
+// on this CPU than the compiler's scalar-load emulation; whole-vertex loads
+// and a transpose beat both.)
 template <int Kind>
 [[SHADELAB_TARGET_AVX2]] void interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, n, sb);
+  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : interp_phong_vec(ib, var, n, sb), n, sb);
 }
 template <int Kind>
 [[SHADELAB_TARGET_AVX512]] void interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, n, sb);
+  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : interp_phong_vec(ib, var, n, sb), n, sb);
 }
 #endif
 

@@ -11,8 +11,8 @@ namespace shadelab {
 int varying_stride(Shading shading) {
   switch (shading) {
     case Shading::flat: return 3;
-    case Shading::gouraud: return 3;
-    case Shading::phong: return 6;
+    case Shading::gouraud: return 4;
+    case Shading::phong: return 8;
     case Shading::mask: return 0;
   }
   return 0;
@@ -72,8 +72,8 @@ void light_vertices(const VertexStageInput& in, VertexBuffers& out, std::size_t 
     const std::size_t mi = mat < in.materials->size() ? mat : 0;
     in.shade(*in.env, (*in.materials)[mi], batch, n);
     for (int k = 0; k < n; ++k) {
-      float* v = &out.varyings[(first + static_cast<std::size_t>(k)) * 3];
-      v[0] = batch.r[k], v[1] = batch.g[k], v[2] = batch.b[k];
+      float* v = &out.varyings[(first + static_cast<std::size_t>(k)) * static_cast<std::size_t>(out.stride)];
+      v[0] = batch.r[k], v[1] = batch.g[k], v[2] = batch.b[k], v[3] = 0.0f;
     }
   }
 }
@@ -102,7 +102,7 @@ namespace {
       v[0] = p.x, v[1] = p.y, v[2] = p.z;
       if (in.shading == Shading::phong) {
         const glm::vec3 nrm = safe_normalize(normal_matrix * mesh.normals[i]);
-        v[3] = nrm.x, v[4] = nrm.y, v[5] = nrm.z;
+        v[3] = nrm.x, v[4] = nrm.y, v[5] = nrm.z, v[6] = 0.0f, v[7] = 0.0f;
       }
     }
   }

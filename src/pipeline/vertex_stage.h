@@ -8,6 +8,7 @@
 #include <glm/vec4.hpp>
 
 #include "illumination/shade_kernel.h"
+#include "pipeline/aligned_vector.h"
 #include "pipeline/viewport.h"
 #include "shadelab/mesh.h"
 #include "shadelab/render.h"
@@ -23,15 +24,18 @@ struct ScreenVertex {
 
 // What the vertex stage produces. `varyings` holds the per-vertex values that
 // later stages interpolate, `stride` floats per vertex:
-//   flat:    world position (3)             -> centroid and face normal per triangle
-//   gouraud: lit, clamped color (3)         -> interpolated per pixel
-//   phong:   world position (3), normal (3) -> interpolated, then shaded per pixel
+//   flat:    world position (3)                  -> centroid and face normal per triangle
+//   gouraud: lit, clamped color (3), 0 (1)        -> interpolated per pixel
+//   phong:   world position (3), normal (3), 0 (2) -> interpolated, then shaded per pixel
 //   mask:    nothing
+// The zero padding makes a gouraud vertex one 16-byte and a phong vertex one
+// 32-byte aligned vector: the resolve stage interpolates whole vertices with
+// vector loads instead of gathering each attribute lane by lane.
 struct VertexBuffers {
   std::vector<glm::vec4> clip;
   std::vector<ScreenVertex> screen;
   std::vector<std::uint8_t> outcode;
-  std::vector<float> varyings;
+  AlignedVector<float> varyings;
   int stride = 0;
 };
 

@@ -35,36 +35,39 @@ struct InterpBatch {
 // The same sums, a whole vertex at a time: a vertex's varyings are one
 // aligned vector (see VertexBuffers), so a pixel costs three vector loads and
 // five vector operations instead of one scalar load per attribute and vertex
-// (18 for phong); a transpose then turns pixels-by-attributes into the
-// batch's attribute arrays. Same operations per float, so the same bits.
-// SSE2 (baseline x86-64): gouraud's 4-float vertices, 4 pixels per step.
+// (18 for phong). Same operations per float, so the same bits.
+//
+// Gouraud (SSE2, baseline x86-64): the 4-float vertex colors, interpolated,
+// clamped and stored to the tile's colors pixel by pixel, no batch arrays.
+// The vertex colors are in [0,1], but the float weights can sum to 1 + 1 ulp:
+// the clamp keeps the frame's [0,1] contract. min(1, max(0, c)) in this
+// operand order is glm::clamp's std::min(std::max(c, 0), 1), NaN included.
+void lerp_colors(const InterpBatch& ib, const float* var, int n, const std::uint32_t* __restrict tidx,
+                 glm::vec3* __restrict out) {
 #if defined(__SSE2__)
-[[gnu::always_inline]] inline __m128 lerp_vertex4(const InterpBatch& ib, const float* var, int j) {
-  const __m128 a = _mm_load_ps(var + ib.o0[j]), b = _mm_load_ps(var + ib.o1[j]), c = _mm_load_ps(var + ib.o2[j]);
-  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(ib.b0[j]), a), _mm_mul_ps(_mm_set1_ps(ib.b1[j]), b)),
-                    _mm_mul_ps(_mm_set1_ps(ib.b2[j]), c));
-}
-// Returns the first pixel not done (a multiple of 4).
-[[gnu::always_inline]] inline int interp_color_vec(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  int j = 0;
-  for (; j + 4 <= n; j += 4) {
-    const __m128 p0 = lerp_vertex4(ib, var, j), p1 = lerp_vertex4(ib, var, j + 1);
-    const __m128 p2 = lerp_vertex4(ib, var, j + 2), p3 = lerp_vertex4(ib, var, j + 3);
-    const __m128 lo01 = _mm_unpacklo_ps(p0, p1), lo23 = _mm_unpacklo_ps(p2, p3);  // r0 r1 g0 g1, r2 r3 g2 g3
-    const __m128 hi01 = _mm_unpackhi_ps(p0, p1), hi23 = _mm_unpackhi_ps(p2, p3);  // b0 b1 _ _, b2 b3 _ _
-    _mm_store_ps(sb.r + j, _mm_movelh_ps(lo01, lo23));
-    _mm_store_ps(sb.g + j, _mm_movehl_ps(lo23, lo01));
-    _mm_store_ps(sb.b + j, _mm_movelh_ps(hi01, hi23));
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  for (int j = 0; j < n; ++j) {
+    const __m128 a = _mm_load_ps(var + ib.o0[j]), b = _mm_load_ps(var + ib.o1[j]), c = _mm_load_ps(var + ib.o2[j]);
+    const __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(ib.b0[j]), a), _mm_mul_ps(_mm_set1_ps(ib.b1[j]), b)),
+                                _mm_mul_ps(_mm_set1_ps(ib.b2[j]), c));
+    const __m128 rgb = _mm_min_ps(one, _mm_max_ps(zero, v));
+    float* o = &out[tidx[j]].x;
+    _mm_storel_pi(reinterpret_cast<__m64*>(o), rgb);  // r, g
+    _mm_store_ss(o + 2, _mm_movehl_ps(rgb, rgb));      // b
   }
-  return j;
-}
 #else
-inline int interp_color_vec(const InterpBatch&, const float*, int, ShadeBatch&) { return 0; }
+  for (int j = 0; j < n; ++j) {
+    const auto vtx = [&](std::int32_t o) { return glm::vec3(var[o], var[o + 1], var[o + 2]); };
+    out[tidx[j]] = glm::clamp(ib.b0[j] * vtx(ib.o0[j]) + ib.b1[j] * vtx(ib.o1[j]) + ib.b2[j] * vtx(ib.o2[j]),
+                              glm::vec3(0.0f), glm::vec3(1.0f));
+  }
 #endif
+}
 
 #if SHADELAB_ISA_DISPATCH
-// AVX (in the AVX2 and AVX-512 variants only): phong's 8-float vertices,
-// 8 pixels per step. Returns the first pixel not done (a multiple of 8).
+// Phong (AVX, in the AVX2 and AVX-512 variants): the 8-float vertices, 8
+// pixels per step, then an 8x8 transpose turns pixels-by-attributes into the
+// batch's attribute arrays. Returns the first pixel not done (a multiple of 8).
 [[gnu::target("avx"), gnu::always_inline]] inline __m256 lerp_vertex8(const InterpBatch& ib, const float* var,
                                                                       int j) {
   const __m256 a = _mm256_load_ps(var + ib.o0[j]), b = _mm256_load_ps(var + ib.o1[j]),
@@ -117,13 +120,6 @@ template <bool Renormalize>
   }
 }
 
-[[gnu::always_inline]] inline void interp_color_body(const InterpBatch& ib, const float* var, int j0, int n,
-                                                     ShadeBatch& sb) {
-  interpolate_attr(ib, var, 0, j0, n, sb.r);
-  interpolate_attr(ib, var, 1, j0, n, sb.g);
-  interpolate_attr(ib, var, 2, j0, n, sb.b);
-}
-
 using InterpFn = void (*)(const InterpBatch&, const float*, int, ShadeBatch&);
 
 // Perspective-correct weight of vertex k: (E_k / w_k) / sum_j (E_j / w_j)
@@ -151,34 +147,27 @@ void bary_baseline(const TileBuffers& tile, const std::uint32_t* ti, int n, Inte
 #endif
 BaryFn pick_bary() { return SHADELAB_PICK_KERNEL(bary_baseline, bary_avx2, bary_avx512); }
 
-template <int Kind>  // 0 color, 1 phong, 2 phong renormalized
-[[gnu::always_inline]] inline void interp_body(const InterpBatch& ib, const float* var, int j0, int n, ShadeBatch& sb) {
-  if constexpr (Kind == 0) interp_color_body(ib, var, j0, n, sb);
-  if constexpr (Kind == 1) interp_phong_body<false>(ib, var, j0, n, sb);
-  if constexpr (Kind == 2) interp_phong_body<true>(ib, var, j0, n, sb);
-}
-
-template <int Kind>
+template <bool Renormalize>
 void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : 0, n, sb);
+  interp_phong_body<Renormalize>(ib, var, 0, n, sb);
 }
 #if SHADELAB_ISA_DISPATCH
 // (Hardware gathers were tried per attribute: fewer instructions, but slower
 // on this CPU than the compiler's scalar-load emulation; whole-vertex loads
 // and a transpose beat both.)
-template <int Kind>
+template <bool Renormalize>
 [[SHADELAB_TARGET_AVX2]] void interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : interp_phong_vec(ib, var, n, sb), n, sb);
+  interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
 }
-template <int Kind>
+template <bool Renormalize>
 [[SHADELAB_TARGET_AVX512]] void interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_body<Kind>(ib, var, Kind == 0 ? interp_color_vec(ib, var, n, sb) : interp_phong_vec(ib, var, n, sb), n, sb);
+  interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
 }
 #endif
 
-template <int Kind>
+template <bool Renormalize>
 InterpFn pick_interp() {
-  return SHADELAB_PICK_KERNEL(interp_baseline<Kind>, interp_avx2<Kind>, interp_avx512<Kind>);
+  return SHADELAB_PICK_KERNEL(interp_baseline<Renormalize>, interp_avx2<Renormalize>, interp_avx512<Renormalize>);
 }
 
 // The true normal of the input triangle, for pixels whose interpolated
@@ -238,25 +227,18 @@ struct Resolver {
   }
 
   void gouraud() const {
-    const InterpFn interp = pick_interp<0>();
     const float* var = in.vb->varyings.data();
     InterpBatch ib;
-    ShadeBatch sb;
     const PieceRef* pieces[kShadeBatch];
     for (std::size_t first = 0; first < count; first += kShadeBatch) {
       const int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
       weights(first, n, ib, pieces);
-      interp(ib, var, n, sb);
-      // The vertex colors are in [0,1], but the float weights can sum to
-      // 1 + 1 ulp: clamp so the frame keeps its [0,1] contract.
-      for (int j = 0; j < n; ++j)
-        out[tidx[first + static_cast<std::size_t>(j)]] =
-            glm::clamp(glm::vec3(sb.r[j], sb.g[j], sb.b[j]), glm::vec3(0.0f), glm::vec3(1.0f));
+      lerp_colors(ib, var, n, tidx + first, out);
     }
   }
 
   void phong() const {
-    const InterpFn interp = in.renormalize ? pick_interp<2>() : pick_interp<1>();
+    const InterpFn interp = in.renormalize ? pick_interp<true>() : pick_interp<false>();
     const float* var = in.vb->varyings.data();
     const auto& vmat = in.mesh->vertex_material;
     InterpBatch ib;

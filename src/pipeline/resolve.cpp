@@ -37,30 +37,23 @@ struct InterpBatch {
 // five vector operations instead of one scalar load per attribute and vertex
 // (18 for phong). Same operations per float, so the same bits.
 //
-// Gouraud (SSE2, baseline x86-64): the 4-float vertex colors, interpolated,
-// clamped and stored to the tile's colors pixel by pixel, no batch arrays.
-// The vertex colors are in [0,1], but the float weights can sum to 1 + 1 ulp:
-// the clamp keeps the frame's [0,1] contract. min(1, max(0, c)) in this
-// operand order is glm::clamp's std::min(std::max(c, 0), 1), NaN included.
-void lerp_colors(const InterpBatch& ib, const float* var, int n, const std::uint32_t* __restrict tidx,
-                 glm::vec3* __restrict out) {
+// Gouraud (SSE2, baseline x86-64): a pixel's color from the 4-float vertex
+// colors a, b, c, clamped and stored to o[0..2]. The vertex colors are in
+// [0,1], but the float weights can sum to 1 + 1 ulp: the clamp keeps the
+// frame's [0,1] contract. min(1, max(0, c)) in this operand order is
+// glm::clamp's std::min(std::max(c, 0), 1), NaN included.
+[[gnu::always_inline]] inline void lerp_color(const float* a, const float* b, const float* c, float w0, float w1,
+                                              float w2, float* o) {
 #if defined(__SSE2__)
-  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-  for (int j = 0; j < n; ++j) {
-    const __m128 a = _mm_load_ps(var + ib.o0[j]), b = _mm_load_ps(var + ib.o1[j]), c = _mm_load_ps(var + ib.o2[j]);
-    const __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(ib.b0[j]), a), _mm_mul_ps(_mm_set1_ps(ib.b1[j]), b)),
-                                _mm_mul_ps(_mm_set1_ps(ib.b2[j]), c));
-    const __m128 rgb = _mm_min_ps(one, _mm_max_ps(zero, v));
-    float* o = &out[tidx[j]].x;
-    _mm_storel_pi(reinterpret_cast<__m64*>(o), rgb);  // r, g
-    _mm_store_ss(o + 2, _mm_movehl_ps(rgb, rgb));      // b
-  }
+  const __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(w0), _mm_load_ps(a)), _mm_mul_ps(_mm_set1_ps(w1), _mm_load_ps(b))),
+                              _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(c)));
+  const __m128 rgb = _mm_min_ps(_mm_set1_ps(1.0f), _mm_max_ps(_mm_setzero_ps(), v));
+  _mm_storel_pi(reinterpret_cast<__m64*>(o), rgb);  // r, g
+  _mm_store_ss(o + 2, _mm_movehl_ps(rgb, rgb));      // b
 #else
-  for (int j = 0; j < n; ++j) {
-    const auto vtx = [&](std::int32_t o) { return glm::vec3(var[o], var[o + 1], var[o + 2]); };
-    out[tidx[j]] = glm::clamp(ib.b0[j] * vtx(ib.o0[j]) + ib.b1[j] * vtx(ib.o1[j]) + ib.b2[j] * vtx(ib.o2[j]),
-                              glm::vec3(0.0f), glm::vec3(1.0f));
-  }
+  const auto vtx = [](const float* p) { return glm::vec3(p[0], p[1], p[2]); };
+  const glm::vec3 rgb = glm::clamp(w0 * vtx(a) + w1 * vtx(b) + w2 * vtx(c), glm::vec3(0.0f), glm::vec3(1.0f));
+  o[0] = rgb.x, o[1] = rgb.y, o[2] = rgb.z;
 #endif
 }
 
@@ -123,29 +116,33 @@ template <bool Renormalize>
 using InterpFn = void (*)(const InterpBatch&, const float*, int, ShadeBatch&);
 
 // Perspective-correct weight of vertex k: (E_k / w_k) / sum_j (E_j / w_j)
-// (Heckbert & Moreton 1991); the rasterizer stored the numerators.
-[[gnu::always_inline]] inline void bary_body(const TileBuffers& tile, const std::uint32_t* __restrict ti, int n,
-                                             InterpBatch& ib) {
-  const float* __restrict W0 = tile.w0.data();
-  const float* __restrict W1 = tile.w1.data();
-  const float* __restrict W2 = tile.w2.data();
-  for (int j = 0; j < n; ++j) {
-    const float w0 = W0[ti[j]], w1 = W1[ti[j]], w2 = W2[ti[j]];
-    const float inv = 1.0f / (w0 + w1 + w2);
-    ib.b0[j] = w0 * inv, ib.b1[j] = w1 * inv, ib.b2[j] = w2 * inv;
+// (Heckbert & Moreton 1991); the rasterizer stored the numerators. Computed
+// for whole tile rows (n pixels, contiguous: full vectors, no gathers) in
+// pass 1; pixels no piece covers get meaningless values that nobody reads.
+[[gnu::always_inline]] inline void bary_row_body(const float* __restrict w0, const float* __restrict w1,
+                                                 const float* __restrict w2, float* __restrict b0,
+                                                 float* __restrict b1, float* __restrict b2, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float inv = 1.0f / (w0[i] + w1[i] + w2[i]);
+    b0[i] = w0[i] * inv, b1[i] = w1[i] * inv, b2[i] = w2[i] * inv;
   }
 }
-using BaryFn = void (*)(const TileBuffers&, const std::uint32_t*, int, InterpBatch&);
-void bary_baseline(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) { bary_body(tile, ti, n, ib); }
-#if SHADELAB_ISA_DISPATCH
-[[SHADELAB_TARGET_AVX2]] void bary_avx2(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) {
-  bary_body(tile, ti, n, ib);
+using BaryRowFn = void (*)(const float*, const float*, const float*, float*, float*, float*, std::size_t);
+void bary_row_baseline(const float* w0, const float* w1, const float* w2, float* b0, float* b1, float* b2,
+                       std::size_t n) {
+  bary_row_body(w0, w1, w2, b0, b1, b2, n);
 }
-[[SHADELAB_TARGET_AVX512]] void bary_avx512(const TileBuffers& tile, const std::uint32_t* ti, int n, InterpBatch& ib) {
-  bary_body(tile, ti, n, ib);
+#if SHADELAB_ISA_DISPATCH
+[[SHADELAB_TARGET_AVX2]] void bary_row_avx2(const float* w0, const float* w1, const float* w2, float* b0, float* b1,
+                                            float* b2, std::size_t n) {
+  bary_row_body(w0, w1, w2, b0, b1, b2, n);
+}
+[[SHADELAB_TARGET_AVX512]] void bary_row_avx512(const float* w0, const float* w1, const float* w2, float* b0,
+                                                float* b1, float* b2, std::size_t n) {
+  bary_row_body(w0, w1, w2, b0, b1, b2, n);
 }
 #endif
-BaryFn pick_bary() { return SHADELAB_PICK_KERNEL(bary_baseline, bary_avx2, bary_avx512); }
+BaryRowFn pick_bary_row() { return SHADELAB_PICK_KERNEL(bary_row_baseline, bary_row_avx2, bary_row_avx512); }
 
 template <bool Renormalize>
 void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
@@ -170,6 +167,7 @@ InterpFn pick_interp() {
   return SHADELAB_PICK_KERNEL(interp_baseline<Renormalize>, interp_avx2<Renormalize>, interp_avx512<Renormalize>);
 }
 
+
 // The true normal of the input triangle, for pixels whose interpolated
 // normal cancels to zero (opposite vertex normals).
 glm::vec3 face_normal(const ResolveInput& in, const PieceRef& t) {
@@ -186,11 +184,18 @@ struct Resolver {
   glm::vec3* out;             // the tile's colors (row r at r * tile.w), copied to the frame after
   const std::uint32_t* tidx;  // visible pixels, index in the tile
   std::size_t count;
-  BaryFn bary_;
+  const float *B0, *B1, *B2;  // the tile's barycentric weights (pass 1)
 
   const PieceRef& piece(std::size_t tile_i) const {
     const std::uint32_t id = tile.vis[tile_i];
     return in.chunk_refs[piece_chunk(id)][piece_index(id)];
+  }
+
+  // Clipped piece at tile pixel i: its weights turned into the input
+  // triangle's vertices' weights.
+  glm::vec3 remap_weights(const PieceRef& t, std::size_t i, float b0, float b1, float b2) const {
+    const ClipRemap& r = (*in.chunks)[piece_chunk(tile.vis[i])].remaps[t.remap];
+    return b0 * r.bary[0] + b1 * r.bary[1] + b2 * r.bary[2];
   }
 
   // Fills ib for the visible pixels [first, first + n) (n <= kShadeBatch).
@@ -199,21 +204,20 @@ struct Resolver {
     const std::uint32_t* __restrict ti = tidx + first;
     bool any_remap = false;
     for (int j = 0; j < n; ++j) {
-      const PieceRef& t = piece(ti[j]);
+      const std::uint32_t i = ti[j];
+      const PieceRef& t = piece(i);
       pieces[j] = &t;
       ib.o0[j] = static_cast<std::int32_t>(t.v[0]) * stride;
       ib.o1[j] = static_cast<std::int32_t>(t.v[1]) * stride;
       ib.o2[j] = static_cast<std::int32_t>(t.v[2]) * stride;
+      ib.b0[j] = B0[i], ib.b1[j] = B1[i], ib.b2[j] = B2[i];
       any_remap |= t.remap != kNoRemap;
     }
-    bary_(tile, ti, n, ib);
     if (any_remap) {
       for (int j = 0; j < n; ++j) {
         const PieceRef& t = *pieces[j];
         if (t.remap == kNoRemap) continue;
-        // Clipped piece: weights of the input triangle's vertices.
-        const ClipRemap& r = (*in.chunks)[piece_chunk(tile.vis[ti[j]])].remaps[t.remap];
-        const glm::vec3 b = ib.b0[j] * r.bary[0] + ib.b1[j] * r.bary[1] + ib.b2[j] * r.bary[2];
+        const glm::vec3 b = remap_weights(t, ti[j], ib.b0[j], ib.b1[j], ib.b2[j]);
         ib.b0[j] = b.x, ib.b1[j] = b.y, ib.b2[j] = b.z;
       }
     }
@@ -226,14 +230,19 @@ struct Resolver {
     }
   }
 
+  // One pass per pixel: piece, weights, vertex colors, color (no batch).
   void gouraud() const {
     const float* var = in.vb->varyings.data();
-    InterpBatch ib;
-    const PieceRef* pieces[kShadeBatch];
-    for (std::size_t first = 0; first < count; first += kShadeBatch) {
-      const int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
-      weights(first, n, ib, pieces);
-      lerp_colors(ib, var, n, tidx + first, out);
+    const std::size_t stride = static_cast<std::size_t>(in.vb->stride);
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t i = tidx[j];
+      const PieceRef& t = piece(i);
+      float b0 = B0[i], b1 = B1[i], b2 = B2[i];
+      if (t.remap != kNoRemap) {
+        const glm::vec3 b = remap_weights(t, i, b0, b1, b2);
+        b0 = b.x, b1 = b.y, b2 = b.z;
+      }
+      lerp_color(var + t.v[0] * stride, var + t.v[1] * stride, var + t.v[2] * stride, b0, b1, b2, &out[i].x);
     }
   }
 
@@ -348,7 +357,10 @@ std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Fram
   if (scratch.tile_index.size() < n) {
     scratch.tile_index.resize(n);
     scratch.color.resize(n);
+    scratch.b0.resize(n), scratch.b1.resize(n), scratch.b2.resize(n);
   }
+  const bool interpolates = in.shading == Shading::gouraud || in.shading == Shading::phong;
+  const BaryRowFn bary_row = pick_bary_row();
   std::uint32_t* tidx = scratch.tile_index.data();
   glm::vec3* tcol = scratch.color.data();
   std::size_t count = 0;
@@ -370,9 +382,12 @@ std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Fram
       tidx[count] = static_cast<std::uint32_t>(row + tx);
       count += vis[tx] != 0 ? 1 : 0;
     }
+    if (interpolates)
+      bary_row(tile.w0.data() + row, tile.w1.data() + row, tile.w2.data() + row, scratch.b0.data() + row,
+               scratch.b1.data() + row, scratch.b2.data() + row, w);
   }
   // Pass 2: the visible pixels only, into the tile's colors.
-  const Resolver r{in, tile, tcol, tidx, count, pick_bary()};
+  const Resolver r{in, tile, tcol, tidx, count, scratch.b0.data(), scratch.b1.data(), scratch.b2.data()};
   switch (in.shading) {
     case Shading::mask:
     case Shading::flat: r.flat_or_mask(); break;

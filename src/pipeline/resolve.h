@@ -6,11 +6,13 @@
 //   gouraud the interpolated vertex colors
 //   phong   the illumination model on the interpolated, renormalized normal
 //
-// Three passes per tile: (1) the background into a tile color buffer and the
-// list of visible pixels; (2) only the visible ones, in batches of
-// kShadeBatch: barycentrics, interpolation and normalization in lanes
-// (vectorized), then the illumination model, into the tile buffer; (3) depth,
-// coverage and colors to the frame, row by row, with streaming stores.
+// Three passes per tile: (1) the background into a tile color buffer, the
+// list of visible pixels and, for rows with any, the barycentric weights
+// (whole rows in lanes); (2) only the visible pixels: gouraud pixel by pixel
+// (one vector per color), phong in batches of kShadeBatch (interpolation and
+// normalization in lanes, then the illumination model), into the tile
+// buffer; (3) depth, coverage and colors to the frame, row by row, with
+// streaming stores.
 #pragma once
 #include <vector>
 
@@ -39,6 +41,7 @@ struct ResolveInput {
 struct alignas(64) ResolveScratch {
   std::vector<std::uint32_t> tile_index;  // visible pixels: index in the tile
   std::vector<glm::vec3> color;           // the tile's colors, copied to the frame row by row
+  std::vector<float> b0, b1, b2;          // the tile's barycentric weights, rows with visible pixels only
 };
 
 // A tile no piece was binned to: background, depth 1, coverage 0, written

@@ -96,8 +96,10 @@ struct InterpBatch {
 #endif
 
 // Pixels [j0, n) attribute by attribute (the ones a vector prefix left).
+// Returns whether a renormalized normal came out zero (the interpolated
+// normal cancelled out), so the caller looks for those pixels only then.
 template <bool Renormalize>
-[[gnu::always_inline]] inline void interp_phong_body(const InterpBatch& ib, const float* var, int j0, int n,
+[[gnu::always_inline]] inline bool interp_phong_body(const InterpBatch& ib, const float* var, int j0, int n,
                                                      ShadeBatch& sb) {
   interpolate_attr(ib, var, 0, j0, n, sb.px);
   interpolate_attr(ib, var, 1, j0, n, sb.py);
@@ -105,15 +107,18 @@ template <bool Renormalize>
   interpolate_attr(ib, var, 3, j0, n, sb.nx);
   interpolate_attr(ib, var, 4, j0, n, sb.ny);
   interpolate_attr(ib, var, 5, j0, n, sb.nz);
+  int zero = 0;
   if constexpr (Renormalize) {
     for (int j = 0; j < n; ++j) {
       const vec3 nrm = safe_normalize(vec3(sb.nx[j], sb.ny[j], sb.nz[j]));
       sb.nx[j] = nrm.x, sb.ny[j] = nrm.y, sb.nz[j] = nrm.z;
+      zero |= (nrm.x == 0.0f) & (nrm.y == 0.0f) & (nrm.z == 0.0f);
     }
   }
+  return zero != 0;
 }
 
-using InterpFn = void (*)(const InterpBatch&, const float*, int, ShadeBatch&);
+using InterpFn = bool (*)(const InterpBatch&, const float*, int, ShadeBatch&);
 
 // Perspective-correct weight of vertex k: (E_k / w_k) / sum_j (E_j / w_j)
 // (Heckbert & Moreton 1991); the rasterizer stored the numerators. Computed
@@ -145,20 +150,20 @@ void bary_row_baseline(const float* w0, const float* w1, const float* w2, float*
 BaryRowFn pick_bary_row() { return SHADELAB_PICK_KERNEL(bary_row_baseline, bary_row_avx2, bary_row_avx512); }
 
 template <bool Renormalize>
-void interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_phong_body<Renormalize>(ib, var, 0, n, sb);
+bool interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  return interp_phong_body<Renormalize>(ib, var, 0, n, sb);
 }
 #if SHADELAB_ISA_DISPATCH
 // (Hardware gathers were tried per attribute: fewer instructions, but slower
 // on this CPU than the compiler's scalar-load emulation; whole-vertex loads
 // and a transpose beat both.)
 template <bool Renormalize>
-[[SHADELAB_TARGET_AVX2]] void interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
+[[SHADELAB_TARGET_AVX2]] bool interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  return interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
 }
 template <bool Renormalize>
-[[SHADELAB_TARGET_AVX512]] void interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
+[[SHADELAB_TARGET_AVX512]] bool interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
+  return interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
 }
 #endif
 
@@ -268,8 +273,7 @@ struct Resolver {
           }
       }
       weights(first, n, ib, pieces);
-      interp(ib, var, n, sb);
-      if (in.renormalize) {
+      if (interp(ib, var, n, sb)) {
         for (int j = 0; j < n; ++j)
           if (sb.nx[j] == 0.0f && sb.ny[j] == 0.0f && sb.nz[j] == 0.0f) {
             const glm::vec3 fn = face_normal(in, *pieces[j]);

@@ -45,25 +45,35 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (frames < 1 || warmup < 0 || segments < 3 || segments > 4096) {
+    std::fprintf(stderr, "bench_frame: need --frames >= 1, --warmup >= 0 and --segments in [3, 4096]\n");
+    return 2;
+  }
   const Scene scene = bench::issue5_scene(segments, segments);
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.shading = mode, rs.threads = threads, rs.tile_size = tile, rs.cull_back_faces = cull;
   Renderer r(rs);
   for (int i = 0; i < warmup; ++i) r.render(scene);
-  std::vector<double> ms;
+  std::vector<double> ms, stage[4];
   CALLGRIND_START_INSTRUMENTATION;
   for (int i = 0; i < frames; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     r.render(scene);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const RenderStats& st = r.stats();
+    stage[0].push_back(st.ms_vertex), stage[1].push_back(st.ms_setup);
+    stage[2].push_back(st.ms_raster), stage[3].push_back(st.ms_shade);
   }
   CALLGRIND_STOP_INSTRUMENTATION;
   std::sort(ms.begin(), ms.end());
+  // Stage times: the median of each stage over the timed frames.
+  for (auto& v : stage) std::sort(v.begin(), v.end());
+  const auto med = [](const std::vector<double>& v) { return v[v.size() / 2]; };
   const RenderStats& s = r.stats();
   std::printf("%s %d tris %dx%d threads %d  median %.3f ms  min %.3f  max %.3f  (vertex %.2f setup %.2f raster %.2f shade %.2f)"
               "  setup-tris %llu fragments %llu shaded %llu  [%s]\n",
               shading_name(mode), static_cast<int>(s.triangles_in), w, h, s.threads, ms[ms.size() / 2], ms.front(),
-              ms.back(), s.ms_vertex, s.ms_setup, s.ms_raster, s.ms_shade,
+              ms.back(), med(stage[0]), med(stage[1]), med(stage[2]), med(stage[3]),
               static_cast<unsigned long long>(s.triangles_setup), static_cast<unsigned long long>(s.fragments),
               static_cast<unsigned long long>(s.pixels_shaded), build_info::isa_summary().c_str());
   return 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
@@ -18,92 +19,126 @@ int varying_stride(Shading shading) {
   return 0;
 }
 
-std::uint8_t compute_outcode(const glm::vec4& c, const Viewport& vp) {
-  if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w)) return kInvalid;
-  std::uint8_t code = 0;
-  if (c.x < -c.w) code |= kLeft;
-  if (c.x > c.w) code |= kRight;
-  if (c.y < -c.w) code |= kBottom;
-  if (c.y > c.w) code |= kTop;
-  // Also catches w <= 0 for any point in front of the near plane. The second
-  // test is for rounding: a vertex at the eye with a tiny near distance can
-  // come out as (0, 0, 0, 0), on the plane; in front of the near plane w is
-  // at least `near`, so w <= 0 is always outside (fuzz_raster finding).
-  if (c.z < -c.w || !(c.w > 0.0f)) code |= kNear;
-  if (c.z > c.w) code |= kFar;
-  if (std::fabs(c.x) > vp.guard_x * c.w || std::fabs(c.y) > vp.guard_y * c.w) code |= kGuard;
-  return code;
-}
-
-ScreenVertex to_screen(const glm::vec4& c, const Viewport& vp) {
-  const float q = 1.0f / c.w;
-  const float xs = (c.x * q * 0.5f + 0.5f) * static_cast<float>(vp.width);
-  const float ys = (0.5f - c.y * q * 0.5f) * static_cast<float>(vp.height);  // row 0 at the top
-  ScreenVertex s;
-  s.x = static_cast<std::int32_t>(std::floor(xs * static_cast<float>(kSubpixel) + 0.5f));
-  s.y = static_cast<std::int32_t>(std::floor(ys * static_cast<float>(kSubpixel) + 0.5f));
-  // In [0, 1] for any point between the planes; clamped because near-clipped
-  // vertices of ~1e30-sized triangles can land one rounding outside.
-  s.z = std::clamp(c.z * q * 0.5f + 0.5f, 0.0f, 1.0f);
-  s.q = q;
-  return s;
-}
-
 namespace {
 
-// Gouraud: light the vertices [begin, end) in batches of one material each
-// (OpenGL 1.x: per-vertex lighting, clamped per vertex).
-void light_vertices(const VertexStageInput& in, VertexBuffers& out, std::size_t begin, std::size_t end,
-                    const glm::mat3& normal_matrix) {
+// Gouraud (OpenGL 1.x: per-vertex lighting, clamped per vertex): the
+// illumination model on the block's vertices, one call per run of one
+// material, colors to the varyings (4 floats per vertex, the last 0).
+void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
   const Mesh& mesh = *in.mesh;
-  ShadeBatch batch;
-  std::size_t i = begin;
-  while (i < end) {
-    const std::uint32_t mat = mesh.vertex_material.empty() ? 0u : mesh.vertex_material[i];
-    int n = 0;
-    const std::size_t first = i;
-    while (i < end && n < kShadeBatch && (mesh.vertex_material.empty() ? 0u : mesh.vertex_material[i]) == mat) {
-      const glm::vec3 p = glm::vec3(in.model * glm::vec4(mesh.positions[i], 1.0f));
-      const glm::vec3 nrm = safe_normalize(normal_matrix * mesh.normals[i]);
-      batch.px[n] = p.x, batch.py[n] = p.y, batch.pz[n] = p.z;
-      batch.nx[n] = nrm.x, batch.ny[n] = nrm.y, batch.nz[n] = nrm.z;
-      ++n, ++i;
-    }
+  const auto material = [&](int j) {
+    return mesh.vertex_material.empty() ? 0u : mesh.vertex_material[first + static_cast<std::size_t>(j)];
+  };
+  ShadeBatch run;
+  for (int j0 = 0; j0 < n;) {
+    const std::uint32_t mat = material(j0);
+    int j1 = j0 + 1;
+    while (j1 < n && material(j1) == mat) ++j1;
     const std::size_t mi = mat < in.materials->size() ? mat : 0;
-    in.shade(*in.env, (*in.materials)[mi], batch, n);
-    for (int k = 0; k < n; ++k) {
-      float* v = &out.varyings[(first + static_cast<std::size_t>(k)) * static_cast<std::size_t>(out.stride)];
-      v[0] = batch.r[k], v[1] = batch.g[k], v[2] = batch.b[k], v[3] = 0.0f;
+    ShadeBatch* b = &w;
+    if (j0 != 0 || j1 != n) {  // a part of the block: shade a copy of it
+      const int m = j1 - j0;
+      std::copy_n(w.px + j0, m, run.px), std::copy_n(w.py + j0, m, run.py), std::copy_n(w.pz + j0, m, run.pz);
+      std::copy_n(w.nx + j0, m, run.nx), std::copy_n(w.ny + j0, m, run.ny), std::copy_n(w.nz + j0, m, run.nz);
+      b = &run;
     }
+    in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
+    for (int j = j0; j < j1; ++j) {
+      const int k = b == &w ? j : j - j0;
+      float* v = var + static_cast<std::size_t>(j) * 4;
+      v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
+    }
+    j0 = j1;
   }
 }
 
-}  // namespace
+// Vertices are transformed in blocks of kShadeBatch, one loop per step over
+// structure-of-arrays values, so that the compiler runs each step in vector
+// lanes (the per-vertex glm code it replaces did not vectorize). Every value
+// is computed with the same float operations, in the same order, as glm's
+// mat4 * vec4 ((m0 x + m1 y) + (m2 z + m3 w), w = 1) and mat3 * vec3
+// ((m0 x + m1 y) + m2 z), compute_outcode and to_screen: the same bits.
+struct VertexBlock {
+  alignas(64) float px[kShadeBatch], py[kShadeBatch], pz[kShadeBatch];  // object space
+  alignas(64) float cx[kShadeBatch], cy[kShadeBatch], cz[kShadeBatch], cw[kShadeBatch];
+  alignas(64) std::int32_t sx[kShadeBatch], sy[kShadeBatch];  // window position (ScreenVertex)
+  alignas(64) float sz[kShadeBatch], sq[kShadeBatch];
+  alignas(64) std::uint8_t code[kShadeBatch];
+  ShadeBatch world;  // world position and unit normal (flat, gouraud, phong), lit colors (gouraud)
+};
 
-namespace {
+// p' = M p for the homogeneous point (p, 1), in glm's operation order.
+[[gnu::always_inline]] inline void transform_points(const glm::mat4& M, const float* __restrict x,
+                                                    const float* __restrict y, const float* __restrict z,
+                                                    int n, float* __restrict ox, float* __restrict oy,
+                                                    float* __restrict oz, float* __restrict ow) {
+  for (int j = 0; j < n; ++j) {
+    ox[j] = (M[0][0] * x[j] + M[1][0] * y[j]) + (M[2][0] * z[j] + M[3][0]);
+    oy[j] = (M[0][1] * x[j] + M[1][1] * y[j]) + (M[2][1] * z[j] + M[3][1]);
+    oz[j] = (M[0][2] * x[j] + M[1][2] * y[j]) + (M[2][2] * z[j] + M[3][2]);
+    if (ow) ow[j] = (M[0][3] * x[j] + M[1][3] * y[j]) + (M[2][3] * z[j] + M[3][3]);
+  }
+}
 
-// Transforms vertices [begin, end): clip position, outcode, window position
-// and the flat/phong varyings. Compiled for each instruction set (below):
-// the same IEEE operations, so the same bits, in every variant.
+// Transforms vertices [begin, end): clip position, outcode, window position,
+// and per shading mode the world position, the unit normal and (gouraud) the
+// lit color. Compiled for each instruction set (below).
 [[gnu::always_inline]] inline void transform_body(const VertexStageInput& in, VertexBuffers& out, std::size_t begin,
                                                   std::size_t end, const glm::mat4& mvp,
                                                   const glm::mat3& normal_matrix) {
   const Mesh& mesh = *in.mesh;
   const std::size_t stride = static_cast<std::size_t>(out.stride);
-  for (std::size_t i = begin; i < end; ++i) {
-    const glm::vec4 c = mvp * glm::vec4(mesh.positions[i], 1.0f);
-    out.clip[i] = c;
-    const std::uint8_t code = compute_outcode(c, in.viewport);
-    out.outcode[i] = code;
-    if ((code & (kClipBits | kInvalid)) == 0) out.screen[i] = to_screen(c, in.viewport);
-    if (in.shading == Shading::flat || in.shading == Shading::phong) {
-      const glm::vec3 p = glm::vec3(in.model * glm::vec4(mesh.positions[i], 1.0f));
-      float* v = &out.varyings[i * stride];
-      v[0] = p.x, v[1] = p.y, v[2] = p.z;
-      if (in.shading == Shading::phong) {
-        const glm::vec3 nrm = safe_normalize(normal_matrix * mesh.normals[i]);
-        v[3] = nrm.x, v[4] = nrm.y, v[5] = nrm.z, v[6] = 0.0f, v[7] = 0.0f;
+  const bool world = in.shading != Shading::mask;
+  const bool normals = in.shading == Shading::gouraud || in.shading == Shading::phong;
+  VertexBlock blk;
+  ShadeBatch& w = blk.world;
+  for (std::size_t first = begin; first < end; first += kShadeBatch) {
+    const int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, end - first));
+    const glm::vec3* pos = mesh.positions.data() + first;
+    for (int j = 0; j < n; ++j) blk.px[j] = pos[j].x, blk.py[j] = pos[j].y, blk.pz[j] = pos[j].z;
+    transform_points(mvp, blk.px, blk.py, blk.pz, n, blk.cx, blk.cy, blk.cz, blk.cw);
+    for (int j = 0; j < n; ++j) {
+      const glm::vec4 c(blk.cx[j], blk.cy[j], blk.cz[j], blk.cw[j]);
+      const std::uint8_t code = compute_outcode(c, in.viewport);
+      blk.code[j] = code;
+      // Window position of the vertices setup may use without clipping; the
+      // others get a placeholder (no one reads it) instead of a branch.
+      const bool direct = (code & (kClipBits | kInvalid)) == 0;
+      const ScreenVertex sv = to_screen(direct ? c : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), in.viewport);
+      blk.sx[j] = sv.x, blk.sy[j] = sv.y, blk.sz[j] = sv.z, blk.sq[j] = sv.q;
+    }
+    glm::vec4* clip = out.clip.data() + first;
+    for (int j = 0; j < n; ++j) clip[j] = glm::vec4(blk.cx[j], blk.cy[j], blk.cz[j], blk.cw[j]);
+    ScreenVertex* screen = out.screen.data() + first;
+    for (int j = 0; j < n; ++j) screen[j] = ScreenVertex{blk.sx[j], blk.sy[j], blk.sz[j], blk.sq[j]};
+    std::memcpy(out.outcode.data() + first, blk.code, static_cast<std::size_t>(n));
+    if (!world) continue;
+    transform_points(in.model, blk.px, blk.py, blk.pz, n, w.px, w.py, w.pz, nullptr);
+    if (normals) {
+      const glm::vec3* nrm = mesh.normals.data() + first;
+      const glm::mat3& N = normal_matrix;
+      for (int j = 0; j < n; ++j) {
+        const float x = nrm[j].x, y = nrm[j].y, z = nrm[j].z;
+        const glm::vec3 v((N[0][0] * x + N[1][0] * y) + N[2][0] * z, (N[0][1] * x + N[1][1] * y) + N[2][1] * z,
+                          (N[0][2] * x + N[1][2] * y) + N[2][2] * z);
+        const glm::vec3 u = safe_normalize(v);
+        w.nx[j] = u.x, w.ny[j] = u.y, w.nz[j] = u.z;
       }
+    }
+    float* var = out.varyings.data() + first * stride;
+    switch (in.shading) {
+      case Shading::flat:
+        for (int j = 0; j < n; ++j) var[j * 3] = w.px[j], var[j * 3 + 1] = w.py[j], var[j * 3 + 2] = w.pz[j];
+        break;
+      case Shading::phong:
+        for (int j = 0; j < n; ++j) {
+          float* v = var + j * 8;
+          v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = w.nx[j], v[4] = w.ny[j], v[5] = w.nz[j];
+          v[6] = 0.0f, v[7] = 0.0f;
+        }
+        break;
+      case Shading::gouraud: light_block(in, first, n, w, var); break;
+      case Shading::mask: break;
     }
   }
 }
@@ -153,7 +188,6 @@ void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
     const std::size_t begin = static_cast<std::size_t>(block * kBlock);
     const std::size_t end = std::min(n, begin + static_cast<std::size_t>(kBlock));
     transform(in, out, begin, end, mvp, normal_matrix);
-    if (in.shading == Shading::gouraud) light_vertices(in, out, begin, end, normal_matrix);
   }
 }
 

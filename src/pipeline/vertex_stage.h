@@ -1,6 +1,7 @@
 // Stage 1: transform every vertex once (object -> world -> clip -> window),
 // and in Gouraud mode evaluate the illumination model at every vertex.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -53,7 +54,43 @@ int varying_stride(Shading shading);
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out);
 
 // Clip space -> window space for a vertex inside the clip planes.
-ScreenVertex to_screen(const glm::vec4& clip, const Viewport& vp);
-std::uint8_t compute_outcode(const glm::vec4& c, const Viewport& vp);
+inline ScreenVertex to_screen(const glm::vec4& c, const Viewport& vp) {
+  const float q = 1.0f / c.w;
+  const float xs = (c.x * q * 0.5f + 0.5f) * static_cast<float>(vp.width);
+  const float ys = (0.5f - c.y * q * 0.5f) * static_cast<float>(vp.height);  // row 0 at the top
+  ScreenVertex s;
+  s.x = static_cast<std::int32_t>(std::floor(xs * static_cast<float>(kSubpixel) + 0.5f));
+  s.y = static_cast<std::int32_t>(std::floor(ys * static_cast<float>(kSubpixel) + 0.5f));
+  // In [0, 1] for any point between the planes; clamped because near-clipped
+  // vertices of ~1e30-sized triangles can land one rounding outside.
+  // (std::clamp's comparisons on values: it returns references, which keep
+  // the AVX2 loop from vectorizing.)
+  const float z = c.z * q * 0.5f + 0.5f;
+  s.z = z < 0.0f ? 0.0f : (1.0f < z ? 1.0f : z);
+  s.q = q;
+  return s;
+}
+
+// Which clip planes (and guard band) the vertex is outside of, or kInvalid
+// for NaN or infinite coordinates. Branch-free (bitwise & and | on the
+// comparisons, |v| <= FLT_MAX for std::isfinite), so that the vertex stage's
+// loop runs it in vector lanes.
+inline std::uint8_t compute_outcode(const glm::vec4& c, const Viewport& vp) {
+  constexpr float kMax = 3.40282347e38f;
+  const bool finite = (std::fabs(c.x) <= kMax) & (std::fabs(c.y) <= kMax) & (std::fabs(c.z) <= kMax) & (std::fabs(c.w) <= kMax);
+  unsigned code = 0;
+  code |= c.x < -c.w ? unsigned{kLeft} : 0u;
+  code |= c.x > c.w ? unsigned{kRight} : 0u;
+  code |= c.y < -c.w ? unsigned{kBottom} : 0u;
+  code |= c.y > c.w ? unsigned{kTop} : 0u;
+  // Also catches w <= 0 for any point in front of the near plane. The second
+  // test is for rounding: a vertex at the eye with a tiny near distance can
+  // come out as (0, 0, 0, 0), on the plane; in front of the near plane w is
+  // at least `near`, so w <= 0 is always outside (fuzz_raster finding).
+  code |= (c.z < -c.w) | !(c.w > 0.0f) ? unsigned{kNear} : 0u;
+  code |= c.z > c.w ? unsigned{kFar} : 0u;
+  code |= (std::fabs(c.x) > vp.guard_x * c.w) | (std::fabs(c.y) > vp.guard_y * c.w) ? unsigned{kGuard} : 0u;
+  return static_cast<std::uint8_t>(finite ? code : unsigned{kInvalid});
+}
 
 }  // namespace shadelab

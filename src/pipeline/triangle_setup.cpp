@@ -437,7 +437,7 @@ template <int L>
         ++out.clipped;
         const std::uint8_t planes =
             static_cast<std::uint8_t>((vb.outcode[v.x] | vb.outcode[v.y] | vb.outcode[v.z]) & kClipBits);
-        const glm::vec4 cv[3] = {vb.clip[v.x], vb.clip[v.y], vb.clip[v.z]};
+        const glm::vec4 cv[3] = {clip_position(mesh, vb, v.x), clip_position(mesh, vb, v.y), clip_position(mesh, vb, v.z)};
         ClipPolygon poly;
         clip_triangle(cv, planes, in.viewport, poly);
         ScreenVertex sp[kMaxClipVertices];

@@ -107,8 +107,6 @@ struct VertexBlock {
       const ScreenVertex sv = to_screen(direct ? c : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), in.viewport);
       blk.sx[j] = sv.x, blk.sy[j] = sv.y, blk.sz[j] = sv.z, blk.sq[j] = sv.q;
     }
-    glm::vec4* clip = out.clip.data() + first;
-    for (int j = 0; j < n; ++j) clip[j] = glm::vec4(blk.cx[j], blk.cy[j], blk.cz[j], blk.cw[j]);
     ScreenVertex* screen = out.screen.data() + first;
     for (int j = 0; j < n; ++j) screen[j] = ScreenVertex{blk.sx[j], blk.sy[j], blk.sz[j], blk.sq[j]};
     std::memcpy(out.outcode.data() + first, blk.code, static_cast<std::size_t>(n));
@@ -168,11 +166,11 @@ void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   const Mesh& mesh = *in.mesh;
   const std::size_t n = mesh.positions.size();
   out.stride = varying_stride(in.shading);
-  out.clip.resize(n);
   out.screen.resize(n);
   out.outcode.resize(n);
   out.varyings.resize(n * static_cast<std::size_t>(out.stride));
   const glm::mat4 mvp = in.view_projection * in.model;
+  out.model_view_projection = mvp;
   // Normals transform with the inverse transpose, so they stay perpendicular
   // to the surface under non-uniform scaling.
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(in.model)));

@@ -33,7 +33,10 @@ struct ScreenVertex {
 // 32-byte aligned vector: the resolve stage interpolates whole vertices with
 // vector loads instead of gathering each attribute lane by lane.
 struct VertexBuffers {
-  std::vector<glm::vec4> clip;
+  // Clip positions are not stored (16 bytes a vertex, 16 MB of writes at 1M
+  // triangles): only triangles that need clipping use them, and
+  // clip_position() recomputes them with this matrix, to the same bits.
+  glm::mat4 model_view_projection{1.0f};
   std::vector<ScreenVertex> screen;
   std::vector<std::uint8_t> outcode;
   AlignedVector<float> varyings;
@@ -51,6 +54,12 @@ struct VertexStageInput {
 };
 
 int varying_stride(Shading shading);
+
+// The clip-space position of vertex i, as the vertex stage computed it
+// (glm's (m0 x + m1 y) + (m2 z + m3 w) with w = 1, like its lane loop).
+inline glm::vec4 clip_position(const Mesh& mesh, const VertexBuffers& vb, std::uint32_t i) {
+  return vb.model_view_projection * glm::vec4(mesh.positions[i], 1.0f);
+}
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out);
 
 // Clip space -> window space for a vertex inside the clip planes.

@@ -16,21 +16,32 @@
 namespace shadelab {
 namespace {
 
-// The visible pixels of one batch, structure of arrays: barycentric weights
-// of the piece's vertices (for clipped pieces already mapped back to the
-// input triangle's vertices) and the offsets of those vertices' varyings.
-struct InterpBatch {
-  alignas(64) float b0[kShadeBatch], b1[kShadeBatch], b2[kShadeBatch];
-  alignas(64) std::int32_t o0[kShadeBatch], o1[kShadeBatch], o2[kShadeBatch];
-};
+// Where a visible pixel's values come from: its piece (the id the
+// rasterizer kept), the piece's barycentric weights (pass 1) and its
+// vertices' varyings.
+struct PixelSource {
+  const std::uint32_t* vis;           // the tile's piece ids
+  const PieceRef* const* chunk_refs;  // chunk_refs[c][i]: piece i of chunk c
+  const std::vector<SetupChunk>* chunks;
+  const float *B0, *B1, *B2;          // the tile's barycentric weights
+  const float* var;                   // varyings, `stride` floats a vertex
+  std::size_t stride;
 
-// a = b0 a0 + b1 a1 + b2 a2 for attribute c of pixels [j0, n) (the same
-// float operations, in the same order, as glm's b.x * a0 + b.y * a1 + b.z * a2).
-[[gnu::always_inline]] inline void interpolate_attr(const InterpBatch& ib, const float* var, int c, int j0, int n,
-                                                     float* __restrict out) {
-  const float* __restrict vc = var + c;
-  for (int j = j0; j < n; ++j) out[j] = ib.b0[j] * vc[ib.o0[j]] + ib.b1[j] * vc[ib.o1[j]] + ib.b2[j] * vc[ib.o2[j]];
-}
+  const PieceRef& piece(std::uint32_t i) const {
+    const std::uint32_t id = vis[i];
+    return chunk_refs[piece_chunk(id)][piece_index(id)];
+  }
+  // Weights of piece t's vertices (t.v) at tile pixel i; for a clipped
+  // piece, its weights mapped back to the input triangle's vertices.
+  [[gnu::always_inline]] void weights(const PieceRef& t, std::uint32_t i, float& b0, float& b1, float& b2) const {
+    b0 = B0[i], b1 = B1[i], b2 = B2[i];
+    if (t.remap != kNoRemap) [[unlikely]] {
+      const ClipRemap& r = (*chunks)[piece_chunk(vis[i])].remaps[t.remap];
+      const glm::vec3 b = b0 * r.bary[0] + b1 * r.bary[1] + b2 * r.bary[2];
+      b0 = b.x, b1 = b.y, b2 = b.z;
+    }
+  }
+};
 
 // The same sums, a whole vertex at a time: a vertex's varyings are one
 // aligned vector (see VertexBuffers), so a pixel costs three vector loads and
@@ -57,56 +68,13 @@ struct InterpBatch {
 #endif
 }
 
-#if SHADELAB_ISA_DISPATCH
-// Phong (AVX, in the AVX2 and AVX-512 variants): the 8-float vertices, 8
-// pixels per step, then an 8x8 transpose turns pixels-by-attributes into the
-// batch's attribute arrays. Returns the first pixel not done (a multiple of 8).
-[[gnu::target("avx"), gnu::always_inline]] inline __m256 lerp_vertex8(const InterpBatch& ib, const float* var,
-                                                                      int j) {
-  const __m256 a = _mm256_load_ps(var + ib.o0[j]), b = _mm256_load_ps(var + ib.o1[j]),
-               c = _mm256_load_ps(var + ib.o2[j]);
-  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(ib.b0[j]), a), _mm256_mul_ps(_mm256_set1_ps(ib.b1[j]), b)),
-                       _mm256_mul_ps(_mm256_set1_ps(ib.b2[j]), c));
-}
-[[gnu::target("avx"), gnu::always_inline]] inline int interp_phong_vec(const InterpBatch& ib, const float* var, int n,
-                                                                       ShadeBatch& sb) {
-  int j = 0;
-  for (; j + 8 <= n; j += 8) {
-    __m256 p[8];
-    for (int k = 0; k < 8; ++k) p[k] = lerp_vertex8(ib, var, j + k);  // pixel k: px py pz nx ny nz 0 0
-    // 8x8 transpose, keeping the six attribute rows.
-    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
-    const __m256 t4 = _mm256_unpacklo_ps(p[4], p[5]), t5 = _mm256_unpackhi_ps(p[4], p[5]);
-    const __m256 t6 = _mm256_unpacklo_ps(p[6], p[7]), t7 = _mm256_unpackhi_ps(p[6], p[7]);
-    // s_a: attribute a (low 128 bits) and a + 4 (high) of 4 pixels
-    const __m256 s0 = _mm256_shuffle_ps(t0, t2, 0x44), s1 = _mm256_shuffle_ps(t0, t2, 0xEE);
-    const __m256 s2 = _mm256_shuffle_ps(t1, t3, 0x44), s3 = _mm256_shuffle_ps(t1, t3, 0xEE);
-    const __m256 s4 = _mm256_shuffle_ps(t4, t6, 0x44), s5 = _mm256_shuffle_ps(t4, t6, 0xEE);
-    const __m256 s6 = _mm256_shuffle_ps(t5, t7, 0x44), s7 = _mm256_shuffle_ps(t5, t7, 0xEE);
-    _mm256_store_ps(sb.px + j, _mm256_permute2f128_ps(s0, s4, 0x20));
-    _mm256_store_ps(sb.py + j, _mm256_permute2f128_ps(s1, s5, 0x20));
-    _mm256_store_ps(sb.pz + j, _mm256_permute2f128_ps(s2, s6, 0x20));
-    _mm256_store_ps(sb.nx + j, _mm256_permute2f128_ps(s3, s7, 0x20));
-    _mm256_store_ps(sb.ny + j, _mm256_permute2f128_ps(s0, s4, 0x31));
-    _mm256_store_ps(sb.nz + j, _mm256_permute2f128_ps(s1, s5, 0x31));
-  }
-  return j;
-}
-#endif
-
-// Pixels [j0, n) attribute by attribute (the ones a vector prefix left).
-// Returns whether a renormalized normal came out zero (the interpolated
-// normal cancelled out), so the caller looks for those pixels only then.
+// Phong: position and normal of n visible pixels (tile indices ti) into the
+// batch, each b0 a0 + b1 a1 + b2 a2 (glm's order) over the piece's vertices;
+// the normal renormalized if asked. Returns whether a renormalized normal
+// came out zero (the interpolated normal cancelled out), so the caller looks
+// for those pixels only then.
 template <bool Renormalize>
-[[gnu::always_inline]] inline bool interp_phong_body(const InterpBatch& ib, const float* var, int j0, int n,
-                                                     ShadeBatch& sb) {
-  interpolate_attr(ib, var, 0, j0, n, sb.px);
-  interpolate_attr(ib, var, 1, j0, n, sb.py);
-  interpolate_attr(ib, var, 2, j0, n, sb.pz);
-  interpolate_attr(ib, var, 3, j0, n, sb.nx);
-  interpolate_attr(ib, var, 4, j0, n, sb.ny);
-  interpolate_attr(ib, var, 5, j0, n, sb.nz);
+[[gnu::always_inline]] inline bool renormalize(ShadeBatch& sb, int n) {
   int zero = 0;
   if constexpr (Renormalize) {
     for (int j = 0; j < n; ++j) {
@@ -118,7 +86,99 @@ template <bool Renormalize>
   return zero != 0;
 }
 
-using InterpFn = bool (*)(const InterpBatch&, const float*, int, ShadeBatch&);
+using InterpFn = bool (*)(const PixelSource&, const std::uint32_t*, int, ShadeBatch&);
+
+// Baseline (SSE2): weights and vertex offsets into arrays first, then one
+// loop per attribute, which the compiler vectorizes with emulated gathers.
+template <bool Renormalize>
+bool interp_baseline(const PixelSource& src, const std::uint32_t* ti, int n, ShadeBatch& sb) {
+  alignas(64) float b0[kShadeBatch], b1[kShadeBatch], b2[kShadeBatch];
+  alignas(64) std::size_t o0[kShadeBatch], o1[kShadeBatch], o2[kShadeBatch];
+  for (int j = 0; j < n; ++j) {
+    const PieceRef& t = src.piece(ti[j]);
+    src.weights(t, ti[j], b0[j], b1[j], b2[j]);
+    o0[j] = t.v[0] * src.stride, o1[j] = t.v[1] * src.stride, o2[j] = t.v[2] * src.stride;
+  }
+  float* const dst[6] = {sb.px, sb.py, sb.pz, sb.nx, sb.ny, sb.nz};
+  for (int c = 0; c < 6; ++c) {
+    const float* __restrict vc = src.var + c;
+    float* __restrict out = dst[c];
+    for (int j = 0; j < n; ++j) out[j] = b0[j] * vc[o0[j]] + b1[j] * vc[o1[j]] + b2[j] * vc[o2[j]];
+  }
+  return renormalize<Renormalize>(sb, n);
+}
+
+#if SHADELAB_ISA_DISPATCH
+// AVX (in the AVX2 and AVX-512 variants): a vertex's 8 floats are one
+// aligned vector (see VertexBuffers), so a pixel costs three vector loads and
+// five vector operations, straight from its piece (no per-attribute gathers,
+// no intermediate arrays); an 8x8 transpose per 8 pixels turns
+// pixels-by-attributes into the batch's attribute arrays. Same operations
+// per float, so the same bits. (Hardware gathers per attribute were tried:
+// slower on this CPU than the compiler's emulation; this beats both.)
+[[gnu::target("avx"), gnu::always_inline]] inline __m256 lerp_pixel(const PixelSource& src, std::uint32_t i) {
+  const PieceRef& t = src.piece(i);
+  float b0, b1, b2;
+  src.weights(t, i, b0, b1, b2);
+  constexpr std::size_t kStride = 8;  // phong's varyings (varying_stride)
+  const __m256 a = _mm256_load_ps(src.var + t.v[0] * kStride), b = _mm256_load_ps(src.var + t.v[1] * kStride),
+               c = _mm256_load_ps(src.var + t.v[2] * kStride);
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(b0), a), _mm256_mul_ps(_mm256_set1_ps(b1), b)),
+                       _mm256_mul_ps(_mm256_set1_ps(b2), c));
+}
+// Pixels k of p (px py pz nx ny nz 0 0 each) to the batch's six attribute
+// arrays at [j, j + 8): an 8x8 transpose that keeps six rows.
+[[gnu::target("avx"), gnu::always_inline]] inline void store_transposed(const __m256 (&p)[8], ShadeBatch& sb, int j) {
+  const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
+  const __m256 t4 = _mm256_unpacklo_ps(p[4], p[5]), t5 = _mm256_unpackhi_ps(p[4], p[5]);
+  const __m256 t6 = _mm256_unpacklo_ps(p[6], p[7]), t7 = _mm256_unpackhi_ps(p[6], p[7]);
+  // s_a: attribute a (low 128 bits) and a + 4 (high) of 4 pixels
+  const __m256 s0 = _mm256_shuffle_ps(t0, t2, 0x44), s1 = _mm256_shuffle_ps(t0, t2, 0xEE);
+  const __m256 s2 = _mm256_shuffle_ps(t1, t3, 0x44), s3 = _mm256_shuffle_ps(t1, t3, 0xEE);
+  const __m256 s4 = _mm256_shuffle_ps(t4, t6, 0x44), s5 = _mm256_shuffle_ps(t4, t6, 0xEE);
+  const __m256 s6 = _mm256_shuffle_ps(t5, t7, 0x44), s7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+  _mm256_store_ps(sb.px + j, _mm256_permute2f128_ps(s0, s4, 0x20));
+  _mm256_store_ps(sb.py + j, _mm256_permute2f128_ps(s1, s5, 0x20));
+  _mm256_store_ps(sb.pz + j, _mm256_permute2f128_ps(s2, s6, 0x20));
+  _mm256_store_ps(sb.nx + j, _mm256_permute2f128_ps(s3, s7, 0x20));
+  _mm256_store_ps(sb.ny + j, _mm256_permute2f128_ps(s0, s4, 0x31));
+  _mm256_store_ps(sb.nz + j, _mm256_permute2f128_ps(s1, s5, 0x31));
+}
+[[gnu::target("avx"), gnu::always_inline]] inline void interp_phong_vec(const PixelSource& source,
+                                                                        const std::uint32_t* ti, int n,
+                                                                        ShadeBatch& sb) {
+  const PixelSource src = source;  // a local copy: the stores below cannot change it, so it stays in registers
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    __m256 p[8];
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; ++k) p[k] = lerp_pixel(src, ti[j + k]);
+    store_transposed(p, sb, j);
+  }
+  if (j < n) {  // the last group's missing pixels are zeros (the batch arrays hold kShadeBatch)
+    __m256 p[8];
+    for (int k = 0; k < 8; ++k) p[k] = j + k < n ? lerp_pixel(src, ti[j + k]) : _mm256_setzero_ps();
+    store_transposed(p, sb, j);
+  }
+}
+static_assert(kShadeBatch % 8 == 0);
+template <bool Renormalize>
+[[SHADELAB_TARGET_AVX2]] bool interp_avx2(const PixelSource& src, const std::uint32_t* ti, int n, ShadeBatch& sb) {
+  interp_phong_vec(src, ti, n, sb);
+  return renormalize<Renormalize>(sb, n);
+}
+template <bool Renormalize>
+[[SHADELAB_TARGET_AVX512]] bool interp_avx512(const PixelSource& src, const std::uint32_t* ti, int n, ShadeBatch& sb) {
+  interp_phong_vec(src, ti, n, sb);
+  return renormalize<Renormalize>(sb, n);
+}
+#endif
+
+template <bool Renormalize>
+InterpFn pick_interp() {
+  return SHADELAB_PICK_KERNEL(interp_baseline<Renormalize>, interp_avx2<Renormalize>, interp_avx512<Renormalize>);
+}
 
 // Perspective-correct weight of vertex k: (E_k / w_k) / sum_j (E_j / w_j)
 // (Heckbert & Moreton 1991); the rasterizer stored the numerators. Computed
@@ -149,30 +209,6 @@ void bary_row_baseline(const float* w0, const float* w1, const float* w2, float*
 #endif
 BaryRowFn pick_bary_row() { return SHADELAB_PICK_KERNEL(bary_row_baseline, bary_row_avx2, bary_row_avx512); }
 
-template <bool Renormalize>
-bool interp_baseline(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  return interp_phong_body<Renormalize>(ib, var, 0, n, sb);
-}
-#if SHADELAB_ISA_DISPATCH
-// (Hardware gathers were tried per attribute: fewer instructions, but slower
-// on this CPU than the compiler's scalar-load emulation; whole-vertex loads
-// and a transpose beat both.)
-template <bool Renormalize>
-[[SHADELAB_TARGET_AVX2]] bool interp_avx2(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  return interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
-}
-template <bool Renormalize>
-[[SHADELAB_TARGET_AVX512]] bool interp_avx512(const InterpBatch& ib, const float* var, int n, ShadeBatch& sb) {
-  return interp_phong_body<Renormalize>(ib, var, interp_phong_vec(ib, var, n, sb), n, sb);
-}
-#endif
-
-template <bool Renormalize>
-InterpFn pick_interp() {
-  return SHADELAB_PICK_KERNEL(interp_baseline<Renormalize>, interp_avx2<Renormalize>, interp_avx512<Renormalize>);
-}
-
-
 // The true normal of the input triangle, for pixels whose interpolated
 // normal cancels to zero (opposite vertex normals).
 glm::vec3 face_normal(const ResolveInput& in, const PieceRef& t) {
@@ -185,104 +221,62 @@ glm::vec3 face_normal(const ResolveInput& in, const PieceRef& t) {
 
 struct Resolver {
   const ResolveInput& in;
-  const TileBuffers& tile;
   glm::vec3* out;             // the tile's colors (row r at r * tile.w), copied to the frame after
   const std::uint32_t* tidx;  // visible pixels, index in the tile
   std::size_t count;
-  const float *B0, *B1, *B2;  // the tile's barycentric weights (pass 1)
-
-  const PieceRef& piece(std::size_t tile_i) const {
-    const std::uint32_t id = tile.vis[tile_i];
-    return in.chunk_refs[piece_chunk(id)][piece_index(id)];
-  }
-
-  // Clipped piece at tile pixel i: its weights turned into the input
-  // triangle's vertices' weights.
-  glm::vec3 remap_weights(const PieceRef& t, std::size_t i, float b0, float b1, float b2) const {
-    const ClipRemap& r = (*in.chunks)[piece_chunk(tile.vis[i])].remaps[t.remap];
-    return b0 * r.bary[0] + b1 * r.bary[1] + b2 * r.bary[2];
-  }
-
-  // Fills ib for the visible pixels [first, first + n) (n <= kShadeBatch).
-  void weights(std::size_t first, int n, InterpBatch& ib, const PieceRef** pieces) const {
-    const std::int32_t stride = in.vb->stride;
-    const std::uint32_t* __restrict ti = tidx + first;
-    bool any_remap = false;
-    for (int j = 0; j < n; ++j) {
-      const std::uint32_t i = ti[j];
-      const PieceRef& t = piece(i);
-      pieces[j] = &t;
-      ib.o0[j] = static_cast<std::int32_t>(t.v[0]) * stride;
-      ib.o1[j] = static_cast<std::int32_t>(t.v[1]) * stride;
-      ib.o2[j] = static_cast<std::int32_t>(t.v[2]) * stride;
-      ib.b0[j] = B0[i], ib.b1[j] = B1[i], ib.b2[j] = B2[i];
-      any_remap |= t.remap != kNoRemap;
-    }
-    if (any_remap) {
-      for (int j = 0; j < n; ++j) {
-        const PieceRef& t = *pieces[j];
-        if (t.remap == kNoRemap) continue;
-        const glm::vec3 b = remap_weights(t, ti[j], ib.b0[j], ib.b1[j], ib.b2[j]);
-        ib.b0[j] = b.x, ib.b1[j] = b.y, ib.b2[j] = b.z;
-      }
-    }
-  }
+  PixelSource src;
 
   void flat_or_mask() const {
     for (std::size_t j = 0; j < count; ++j) {
-      const glm::vec3 c = in.shading == Shading::mask ? glm::vec3(1.0f) : in.flat_colors[piece(tidx[j]).tri];
+      const glm::vec3 c = in.shading == Shading::mask ? glm::vec3(1.0f) : in.flat_colors[src.piece(tidx[j]).tri];
       out[tidx[j]] = c;
     }
   }
 
   // One pass per pixel: piece, weights, vertex colors, color (no batch).
   void gouraud() const {
-    const float* var = in.vb->varyings.data();
-    const std::size_t stride = static_cast<std::size_t>(in.vb->stride);
+    const PixelSource s = src;  // a local copy: the color stores cannot change it, so it stays in registers
+    const std::uint32_t* __restrict ti = tidx;
+    glm::vec3* __restrict o = out;
+    constexpr std::size_t kStride = 4;  // gouraud's varyings (varying_stride)
     for (std::size_t j = 0; j < count; ++j) {
-      const std::uint32_t i = tidx[j];
-      const PieceRef& t = piece(i);
-      float b0 = B0[i], b1 = B1[i], b2 = B2[i];
-      if (t.remap != kNoRemap) {
-        const glm::vec3 b = remap_weights(t, i, b0, b1, b2);
-        b0 = b.x, b1 = b.y, b2 = b.z;
-      }
-      lerp_color(var + t.v[0] * stride, var + t.v[1] * stride, var + t.v[2] * stride, b0, b1, b2, &out[i].x);
+      const std::uint32_t i = ti[j];
+      const PieceRef& t = s.piece(i);
+      float b0, b1, b2;
+      s.weights(t, i, b0, b1, b2);
+      lerp_color(s.var + t.v[0] * kStride, s.var + t.v[1] * kStride, s.var + t.v[2] * kStride, b0, b1, b2, &o[i].x);
     }
   }
 
   void phong() const {
     const InterpFn interp = in.renormalize ? pick_interp<true>() : pick_interp<false>();
-    const float* var = in.vb->varyings.data();
     const auto& vmat = in.mesh->vertex_material;
-    InterpBatch ib;
     ShadeBatch sb;
-    const PieceRef* pieces[kShadeBatch];
     std::size_t first = 0;
     while (first < count) {
       int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
+      const std::uint32_t* ti = tidx + first;
       // Material is a flat attribute of the provoking (first) vertex, as in
       // OpenGL; a batch holds one material.
       std::uint32_t mat = 0;
       if (!vmat.empty() && in.materials->size() > 1) {
-        mat = vmat[piece(tidx[first]).v[0]];
+        mat = vmat[src.piece(ti[0]).v[0]];
         for (int j = 1; j < n; ++j)
-          if (vmat[piece(tidx[first + static_cast<std::size_t>(j)]).v[0]] != mat) {
+          if (vmat[src.piece(ti[j]).v[0]] != mat) {
             n = j;
             break;
           }
       }
-      weights(first, n, ib, pieces);
-      if (interp(ib, var, n, sb)) {
+      if (interp(src, ti, n, sb)) {
         for (int j = 0; j < n; ++j)
           if (sb.nx[j] == 0.0f && sb.ny[j] == 0.0f && sb.nz[j] == 0.0f) {
-            const glm::vec3 fn = face_normal(in, *pieces[j]);
+            const glm::vec3 fn = face_normal(in, src.piece(ti[j]));
             sb.nx[j] = fn.x, sb.ny[j] = fn.y, sb.nz[j] = fn.z;
           }
       }
       const std::size_t mi = mat < in.materials->size() ? mat : 0;
       in.shade(*in.env, (*in.materials)[mi], sb, n);
-      for (int j = 0; j < n; ++j) out[tidx[first + static_cast<std::size_t>(j)]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+      for (int j = 0; j < n; ++j) out[ti[j]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
       first += static_cast<std::size_t>(n);
     }
   }
@@ -391,7 +385,9 @@ std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Fram
                scratch.b1.data() + row, scratch.b2.data() + row, w);
   }
   // Pass 2: the visible pixels only, into the tile's colors.
-  const Resolver r{in, tile, tcol, tidx, count, scratch.b0.data(), scratch.b1.data(), scratch.b2.data()};
+  const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, scratch.b0.data(), scratch.b1.data(),
+                        scratch.b2.data(), in.vb->varyings.data(), static_cast<std::size_t>(in.vb->stride)};
+  const Resolver r{in, tcol, tidx, count, src};
   switch (in.shading) {
     case Shading::mask:
     case Shading::flat: r.flat_or_mask(); break;

@@ -68,6 +68,27 @@ struct PixelSource {
 #endif
 }
 
+// Phong: the batch's colors to the tile's colors at tile indices ti, four
+// pixels at a time turned from r, g, b arrays into one (r, g, b) vector each.
+inline void store_colors(const ShadeBatch& sb, const std::uint32_t* __restrict ti, int n, glm::vec3* __restrict out) {
+  int j = 0;
+#if defined(__SSE2__)
+  for (; j + 4 <= n; j += 4) {
+    const __m128 r = _mm_load_ps(sb.r + j), g = _mm_load_ps(sb.g + j), b = _mm_load_ps(sb.b + j);
+    const __m128 rg_lo = _mm_unpacklo_ps(r, g), rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1, r2 g2 r3 g3
+    const __m128 b_lo = _mm_unpacklo_ps(b, b), b_hi = _mm_unpackhi_ps(b, b);    // b0 b0 b1 b1, b2 b2 b3 b3
+    const __m128 px[4] = {_mm_movelh_ps(rg_lo, b_lo), _mm_movehl_ps(b_lo, rg_lo), _mm_movelh_ps(rg_hi, b_hi),
+                          _mm_movehl_ps(b_hi, rg_hi)};  // pixel k: r g b b
+    for (int k = 0; k < 4; ++k) {
+      float* o = &out[ti[j + k]].x;
+      _mm_storel_pi(reinterpret_cast<__m64*>(o), px[k]);  // r, g
+      _mm_store_ss(o + 2, _mm_movehl_ps(px[k], px[k]));  // b
+    }
+  }
+#endif
+  for (; j < n; ++j) out[ti[j]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+}
+
 // Phong: position and normal of n visible pixels (tile indices ti) into the
 // batch, each b0 a0 + b1 a1 + b2 a2 (glm's order) over the piece's vertices;
 // the normal renormalized if asked. Returns whether a renormalized normal
@@ -276,7 +297,7 @@ struct Resolver {
       }
       const std::size_t mi = mat < in.materials->size() ? mat : 0;
       in.shade(*in.env, (*in.materials)[mi], sb, n);
-      for (int j = 0; j < n; ++j) out[ti[j]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
+      store_colors(sb, ti, n, out);
       first += static_cast<std::size_t>(n);
     }
   }

@@ -71,9 +71,11 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 
+// Adds each lane's count of depth-test passes to `lane_passes` (summed by
+// the caller once per chunk, not per piece).
 template <int L, bool Persp>
-[[gnu::always_inline]] inline std::uint64_t raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id,
-                                                          const Span& s) {
+[[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
+                                                 typename Lanes<L>::U& lane_passes) {
   using F = typename Lanes<L>::F;
   using I = typename Lanes<L>::I;
   using U = typename Lanes<L>::U;
@@ -100,12 +102,14 @@ template <int L, bool Persp>
   float* W0 = tile.w0.data();
   float* W1 = tile.w1.data();
   float* W2 = tile.w2.data();
-  I passes = I{};
+  U passes = lane_passes;
   const I idv = I{} + static_cast<std::int32_t>(id);
-  for (int y = s.py0; y <= s.py1; ++y) {
-    const std::size_t base = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
-                             static_cast<std::size_t>(s.px0 - tile.x0);
-    std::uint32_t g0 = row[0], g1 = row[1], g2 = row[2];
+  const std::size_t pitch = static_cast<std::size_t>(tile.w);
+  std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
+  std::uint32_t r0 = row[0], r1 = row[1], r2 = row[2];
+  const std::uint32_t sy0 = sy[0], sy1 = sy[1], sy2 = sy[2];
+  for (int y = s.py0; y <= s.py1; ++y, base += pitch, r0 += sy0, r1 += sy1, r2 += sy2) {
+    std::uint32_t g0 = r0, g1 = r1, g2 = r2;
     for (int xs = 0; xs <= span; xs += L) {
       const std::size_t i = base + static_cast<std::size_t>(xs);
       const U e0 = g0 + lane0, e1 = g1 + lane1, e2 = g2 + lane2;
@@ -122,14 +126,25 @@ template <int L, bool Persp>
       store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
       store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
       store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
-      passes -= pass;  // pass lanes are -1
+      passes -= (U)pass;  // pass lanes are -1
       g0 += gx0, g1 += gx1, g2 += gx2;
     }
-    row[0] += sy[0], row[1] += sy[1], row[2] += sy[2];
   }
-  std::uint64_t fragments = 0;
-  for (int l = 0; l < L; ++l) fragments += static_cast<std::uint32_t>(passes[l]);
-  return fragments;
+  lane_passes = passes;
+}
+
+template <int L>
+[[gnu::always_inline]] inline std::uint64_t lane_sum(const typename Lanes<L>::U& v) {
+  std::uint64_t sum = 0;
+  for (int l = 0; l < L; ++l) sum += v[l];
+  return sum;
+}
+
+template <int L, bool Persp>
+std::uint64_t raster_narrow_count(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s) {
+  typename Lanes<L>::U passes{};
+  raster_narrow<L, Persp>(t, tile, id, s, passes);
+  return lane_sum<L>(passes);
 }
 
 // One pixel of the scalar paths: depth test LESS, then the piece id and the
@@ -224,6 +239,12 @@ template <int L, bool Persp>
   std::uint64_t fragments = 0;
   const std::size_t ti = static_cast<std::size_t>(tile_index);
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
+    // Per-lane pass counts of narrow pieces, summed every kFlushPieces
+    // pieces: a piece adds at most rows x groups <= 1024 x 256 = 2^18 to a
+    // lane, so 4096 pieces stay below 2^32.
+    typename Lanes<L>::U lane_passes{};
+    constexpr std::uint32_t kFlushPieces = 4096;
+    std::uint32_t since_flush = 0;
     const SetupChunk& ch = chunks[c];
     const std::uint32_t begin = ch.offsets[ti], end = ch.offsets[ti + 1];
     const TriSetup* tris = ch.tris.data();
@@ -244,9 +265,16 @@ template <int L, bool Persp>
       if (!clip_span(t, tile, s)) continue;
       if (t.wide)
         fragments += raster_wide(t, tile, id, s, Persp);
-      else
-        fragments += raster_narrow<L, Persp>(t, tile, id, s);
+      else {
+        raster_narrow<L, Persp>(t, tile, id, s, lane_passes);
+        if (++since_flush == kFlushPieces) {
+          fragments += lane_sum<L>(lane_passes);
+          lane_passes = typename Lanes<L>::U{};
+          since_flush = 0;
+        }
+      }
     }
+    fragments += lane_sum<L>(lane_passes);
   }
   tile.fragments += fragments;
 }
@@ -287,9 +315,9 @@ void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool pers
   if (t.wide)
     tile.fragments += raster_wide(t, tile, id, s, perspective_correct);
   else if (perspective_correct)
-    tile.fragments += raster_narrow<4, true>(t, tile, id, s);
+    tile.fragments += raster_narrow_count<4, true>(t, tile, id, s);
   else
-    tile.fragments += raster_narrow<4, false>(t, tile, id, s);
+    tile.fragments += raster_narrow_count<4, false>(t, tile, id, s);
 }
 
 void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index, TileBuffers& tile,

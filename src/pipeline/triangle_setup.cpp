@@ -400,23 +400,30 @@ template <int L>
 
   for (std::uint32_t t0 = tri_begin; t0 < tri_end; t0 += L) {
     const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
-    for (int j = 0; j < L; ++j) {
-      kind[j] = 0;
-      fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
-      if (j >= n) continue;
+    // The lanes' inputs: window positions of the triangles that need no
+    // clipping (kind 1), zeros in every other lane (skipped, clipped, past n).
+    for (int j = 0; j < n; ++j) {
       const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
       idx[j] = v;
-      if (v.x >= nverts || v.y >= nverts || v.z >= nverts) continue;
-      const std::uint8_t oc0 = vb.outcode[v.x], oc1 = vb.outcode[v.y], oc2 = vb.outcode[v.z];
-      if ((oc0 | oc1 | oc2) & kInvalid) continue;
-      if (oc0 & oc1 & oc2 & kFrustumBits) continue;  // all three outside the same frustum plane
-      if (((oc0 | oc1 | oc2) & kClipBits) != 0) {
-        kind[j] = 2;
-        continue;
+      std::uint8_t k = 0;
+      if (std::max(v.x, std::max(v.y, v.z)) < nverts) {
+        const unsigned oc0 = vb.outcode[v.x], oc1 = vb.outcode[v.y], oc2 = vb.outcode[v.z];
+        const unsigned any = oc0 | oc1 | oc2;
+        // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
+        const bool drop = (any & kInvalid) != 0 || (oc0 & oc1 & oc2 & kFrustumBits) != 0;
+        k = drop ? 0 : ((any & kClipBits) != 0 ? 2 : 1);
       }
-      kind[j] = 1;
-      const ScreenVertex &a = vb.screen[v.x], &b = vb.screen[v.y], &c = vb.screen[v.z];
-      fe.ax[j] = a.x, fe.ay[j] = a.y, fe.bx[j] = b.x, fe.by[j] = b.y, fe.cx[j] = c.x, fe.cy[j] = c.y;
+      kind[j] = k;
+      if (k == 1) {
+        const ScreenVertex &a = vb.screen[v.x], &b = vb.screen[v.y], &c = vb.screen[v.z];
+        fe.ax[j] = a.x, fe.ay[j] = a.y, fe.bx[j] = b.x, fe.by[j] = b.y, fe.cx[j] = c.x, fe.cy[j] = c.y;
+      } else {
+        fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
+      }
+    }
+    for (int j = n; j < L; ++j) {
+      kind[j] = 0;
+      fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
     }
     fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
     for (int j = 0; j < n; ++j) {

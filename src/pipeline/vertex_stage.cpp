@@ -97,14 +97,17 @@ struct VertexBlock {
     const glm::vec3* pos = mesh.positions.data() + first;
     for (int j = 0; j < n; ++j) blk.px[j] = pos[j].x, blk.py[j] = pos[j].y, blk.pz[j] = pos[j].z;
     transform_points(mvp, blk.px, blk.py, blk.pz, n, blk.cx, blk.cy, blk.cz, blk.cw);
+    for (int j = 0; j < n; ++j)
+      blk.code[j] = compute_outcode(glm::vec4(blk.cx[j], blk.cy[j], blk.cz[j], blk.cw[j]), in.viewport);
+    // Window position of the vertices setup may use without clipping; the
+    // others get a placeholder (no one reads it) instead of a branch. (A
+    // separate loop: fused with the one above, GCC does not vectorize it for
+    // AVX2.)
     for (int j = 0; j < n; ++j) {
-      const glm::vec4 c(blk.cx[j], blk.cy[j], blk.cz[j], blk.cw[j]);
-      const std::uint8_t code = compute_outcode(c, in.viewport);
-      blk.code[j] = code;
-      // Window position of the vertices setup may use without clipping; the
-      // others get a placeholder (no one reads it) instead of a branch.
-      const bool direct = (code & (kClipBits | kInvalid)) == 0;
-      const ScreenVertex sv = to_screen(direct ? c : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), in.viewport);
+      const bool direct = (blk.code[j] & (kClipBits | kInvalid)) == 0;
+      const glm::vec4 c(direct ? blk.cx[j] : 0.0f, direct ? blk.cy[j] : 0.0f, direct ? blk.cz[j] : 0.0f,
+                        direct ? blk.cw[j] : 1.0f);
+      const ScreenVertex sv = to_screen(c, in.viewport);
       blk.sx[j] = sv.x, blk.sy[j] = sv.y, blk.sz[j] = sv.z, blk.sq[j] = sv.q;
     }
     ScreenVertex* screen = out.screen.data() + first;

@@ -205,27 +205,23 @@ InterpFn pick_interp() {
 // (Heckbert & Moreton 1991); the rasterizer stored the numerators. Computed
 // for whole tile rows (n pixels, contiguous: full vectors, no gathers) in
 // pass 1; pixels no piece covers get meaningless values that nobody reads.
-[[gnu::always_inline]] inline void bary_row_body(const float* __restrict w0, const float* __restrict w1,
-                                                 const float* __restrict w2, float* __restrict b0,
-                                                 float* __restrict b1, float* __restrict b2, std::size_t n) {
+// In place: the numerators become the weights (the tile buffers are this
+// thread's, and nothing reads the numerators afterwards).
+[[gnu::always_inline]] inline void bary_row_body(float* __restrict w0, float* __restrict w1, float* __restrict w2,
+                                                 std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const float inv = 1.0f / (w0[i] + w1[i] + w2[i]);
-    b0[i] = w0[i] * inv, b1[i] = w1[i] * inv, b2[i] = w2[i] * inv;
+    w0[i] = w0[i] * inv, w1[i] = w1[i] * inv, w2[i] = w2[i] * inv;
   }
 }
-using BaryRowFn = void (*)(const float*, const float*, const float*, float*, float*, float*, std::size_t);
-void bary_row_baseline(const float* w0, const float* w1, const float* w2, float* b0, float* b1, float* b2,
-                       std::size_t n) {
-  bary_row_body(w0, w1, w2, b0, b1, b2, n);
-}
+using BaryRowFn = void (*)(float*, float*, float*, std::size_t);
+void bary_row_baseline(float* w0, float* w1, float* w2, std::size_t n) { bary_row_body(w0, w1, w2, n); }
 #if SHADELAB_ISA_DISPATCH
-[[SHADELAB_TARGET_AVX2]] void bary_row_avx2(const float* w0, const float* w1, const float* w2, float* b0, float* b1,
-                                            float* b2, std::size_t n) {
-  bary_row_body(w0, w1, w2, b0, b1, b2, n);
+[[SHADELAB_TARGET_AVX2]] void bary_row_avx2(float* w0, float* w1, float* w2, std::size_t n) {
+  bary_row_body(w0, w1, w2, n);
 }
-[[SHADELAB_TARGET_AVX512]] void bary_row_avx512(const float* w0, const float* w1, const float* w2, float* b0,
-                                                float* b1, float* b2, std::size_t n) {
-  bary_row_body(w0, w1, w2, b0, b1, b2, n);
+[[SHADELAB_TARGET_AVX512]] void bary_row_avx512(float* w0, float* w1, float* w2, std::size_t n) {
+  bary_row_body(w0, w1, w2, n);
 }
 #endif
 BaryRowFn pick_bary_row() { return SHADELAB_PICK_KERNEL(bary_row_baseline, bary_row_avx2, bary_row_avx512); }
@@ -370,13 +366,12 @@ void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Fr
   finish_rows();
 }
 
-std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame, ResolveScratch& scratch) {
+std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& frame, ResolveScratch& scratch) {
   // Pass 1: the background into the tile's colors; list the visible pixels.
   const std::size_t n = static_cast<std::size_t>(tile.w) * static_cast<std::size_t>(tile.h);
   if (scratch.tile_index.size() < n) {
     scratch.tile_index.resize(n);
     scratch.color.resize(n);
-    scratch.b0.resize(n), scratch.b1.resize(n), scratch.b2.resize(n);
   }
   const bool interpolates = in.shading == Shading::gouraud || in.shading == Shading::phong;
   const BaryRowFn bary_row = pick_bary_row();
@@ -402,12 +397,11 @@ std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Fram
       count += vis[tx] != 0 ? 1 : 0;
     }
     if (interpolates)
-      bary_row(tile.w0.data() + row, tile.w1.data() + row, tile.w2.data() + row, scratch.b0.data() + row,
-               scratch.b1.data() + row, scratch.b2.data() + row, w);
+      bary_row(tile.w0.data() + row, tile.w1.data() + row, tile.w2.data() + row, w);
   }
   // Pass 2: the visible pixels only, into the tile's colors.
-  const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, scratch.b0.data(), scratch.b1.data(),
-                        scratch.b2.data(), in.vb->varyings.data(), static_cast<std::size_t>(in.vb->stride)};
+  const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, tile.w0.data(), tile.w1.data(),
+                        tile.w2.data(), in.vb->varyings.data(), static_cast<std::size_t>(in.vb->stride)};
   const Resolver r{in, tcol, tidx, count, src};
   switch (in.shading) {
     case Shading::mask:

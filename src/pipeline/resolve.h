@@ -8,7 +8,7 @@
 //
 // Three passes per tile: (1) the background into a tile color buffer, the
 // list of visible pixels and, for rows with any, the barycentric weights
-// (whole rows in lanes); (2) only the visible pixels: gouraud pixel by pixel
+// (whole rows in lanes, in place of the rasterizer's numerators); (2) only the visible pixels: gouraud pixel by pixel
 // (one vector per color), phong in batches of kShadeBatch (interpolation and
 // normalization in lanes, then the illumination model), into the tile
 // buffer; (3) depth, coverage and colors to the frame, row by row, with
@@ -41,7 +41,6 @@ struct ResolveInput {
 struct alignas(64) ResolveScratch {
   std::vector<std::uint32_t> tile_index;  // visible pixels: index in the tile
   std::vector<glm::vec3> color;           // the tile's colors, copied to the frame row by row
-  std::vector<float> b0, b1, b2;          // the tile's barycentric weights, rows with visible pixels only
 };
 
 // A tile no piece was binned to: background, depth 1, coverage 0, written
@@ -50,6 +49,7 @@ struct alignas(64) ResolveScratch {
 void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Frame& frame);
 
 // Returns the number of visible pixels.
-std::uint64_t resolve_tile(const ResolveInput& in, const TileBuffers& tile, Frame& frame, ResolveScratch& scratch);
+// Turns the tile's barycentric numerators into weights in place.
+std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& frame, ResolveScratch& scratch);
 
 }  // namespace shadelab

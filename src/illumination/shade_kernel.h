@@ -27,7 +27,11 @@
 
 namespace shadelab {
 
-inline constexpr int kShadeBatch = 64;
+// Points per batch: long enough that the per-call work (light records,
+// loop setup) is small against the per-point work (256 instead of 64: -2 %
+// instructions a phong frame), short enough that a batch and the kernel's
+// temporaries (~12 KB) stay in L1.
+inline constexpr int kShadeBatch = 256;
 
 // Input positions and unit normals (world space), output colors.
 struct ShadeBatch {

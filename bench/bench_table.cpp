@@ -55,37 +55,66 @@ double median(std::vector<double> v) {
   return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// CPU time of the whole process (every thread), ms: unlike wall time it does
-// not grow while the machine's other load keeps our threads waiting.
-double cpu_ms() {
+// CPU time, ms: unlike wall time it does not grow while the machine's other
+// load keeps our threads waiting. The whole process (every thread) for
+// multi-threaded frames; the calling thread alone for 1-thread frames, which
+// run there entirely (the process total would also count the idle OpenMP
+// worker still spinning after the previous, interleaved 2-thread frame).
+double cpu_ms(bool whole_process) {
   timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  clock_gettime(whole_process ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_THREAD_CPUTIME_ID, &ts);
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-Result measure(const Scene& scene, const Config& c) {
+// Renders the configs (same image size and mode, different thread counts)
+// with one Renderer, frame by frame in turn: 1 thread, 2 threads, 1, 2, ...
+// The machine drifts between a fast and a slow state over minutes (see
+// docs/performance.md); interleaving lets both thread counts see the same
+// states, so their ratio (the speed-up column) does not depend on which one
+// happened to run in the slow phase. One Renderer keeps the peak memory that
+// of one render.
+std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
   RenderSettings rs;
-  rs.width = c.width, rs.height = c.height, rs.shading = c.shading, rs.threads = c.threads;
+  rs.width = cs[0].width, rs.height = cs[0].height, rs.shading = cs[0].shading;
   Renderer r(rs);
-  for (int i = 0; i < g_warmup; ++i) r.render(scene);
-  std::vector<double> total, cpu, vert, setup, raster, shade;
-  for (int i = 0; i < g_frames; ++i) {
-    const double c0 = cpu_ms();
-    const auto t0 = std::chrono::steady_clock::now();
-    r.render(scene);
-    total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    cpu.push_back(cpu_ms() - c0);
-    const RenderStats& s = r.stats();
-    vert.push_back(s.ms_vertex), setup.push_back(s.ms_setup), raster.push_back(s.ms_raster), shade.push_back(s.ms_shade);
+  const auto use = [&](const Config& c) {
+    rs.threads = c.threads;
+    r.set_settings(rs);
+  };
+  for (const Config& c : cs) {
+    use(c);
+    for (int i = 0; i < g_warmup; ++i) r.render(scene);
   }
-  Result out;
-  out.med = median(total);
-  out.cpu = median(cpu);
-  out.min = *std::min_element(total.begin(), total.end());
-  out.max = *std::max_element(total.begin(), total.end());
-  out.vertex = median(vert), out.setup = median(setup), out.raster = median(raster), out.shade = median(shade);
-  out.triangles = r.stats().triangles_in;
-  out.shaded = r.stats().pixels_shaded;
+  struct Samples {
+    std::vector<double> total, cpu, vert, setup, raster, shade;
+  };
+  std::vector<Samples> smp(cs.size());
+  for (int i = 0; i < g_frames; ++i)
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      use(cs[k]);
+      Samples& m = smp[k];
+      const bool whole = cs[k].threads != 1;
+      const double c0 = cpu_ms(whole);
+      const auto t0 = std::chrono::steady_clock::now();
+      r.render(scene);
+      m.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      m.cpu.push_back(cpu_ms(whole) - c0);
+      const RenderStats& st = r.stats();
+      m.vert.push_back(st.ms_vertex), m.setup.push_back(st.ms_setup), m.raster.push_back(st.ms_raster),
+          m.shade.push_back(st.ms_shade);
+    }
+  std::vector<Result> out(cs.size());
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Samples& m = smp[k];
+    Result& o = out[k];
+    o.med = median(m.total);
+    o.cpu = median(m.cpu);
+    o.min = *std::min_element(m.total.begin(), m.total.end());
+    o.max = *std::max_element(m.total.begin(), m.total.end());
+    o.vertex = median(m.vert), o.setup = median(m.setup), o.raster = median(m.raster), o.shade = median(m.shade);
+    o.triangles = r.stats().triangles_in;
+    o.shaded = r.stats().pixels_shaded;
+  }
   return out;
 }
 
@@ -99,9 +128,17 @@ std::vector<Result> run_group(int segments, const std::vector<Config>& configs, 
   if (pid == 0) {
     close(fds[0]);
     const Scene scene = bench::issue5_scene(segments, segments);
-    for (const Config& c : configs) {
-      const Result r = measure(scene, c);
-      if (write(fds[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) _exit(1);
+    // Consecutive configs that differ only in the thread count are measured together (interleaved).
+    for (std::size_t i = 0; i < configs.size();) {
+      std::size_t j = i + 1;
+      while (j < configs.size() && configs[j].width == configs[i].width && configs[j].height == configs[i].height &&
+             configs[j].shading == configs[i].shading)
+        ++j;
+      const std::vector<Result> rs = measure(scene, std::vector<Config>(configs.begin() + static_cast<std::ptrdiff_t>(i),
+                                                                       configs.begin() + static_cast<std::ptrdiff_t>(j)));
+      for (const Result& r : rs)
+        if (write(fds[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) _exit(1);
+      i = j;
     }
     _exit(0);
   }
@@ -146,7 +183,8 @@ void print_header() {
               sysconf(_SC_NPROCESSORS_ONLN), load1());
   std::printf("  build   : %s, compiler %s, flags -ffp-contract=off (no fast-math)\n", SHADELAB_BUILD_TYPE, __VERSION__);
   std::printf("  ISA     : %s\n", build_info::isa_summary().c_str());
-  std::printf("  frames  : median/min/max of %d frames after %d warm-up frames, Renderer::render() wall time\n\n",
+  std::printf("  frames  : median/min/max of %d frames after %d warm-up frames, Renderer::render() wall time;\n"
+              "            the 1- and 2-thread rows of a mode render in turn, frame by frame\n\n",
               g_frames, g_warmup);
 }
 

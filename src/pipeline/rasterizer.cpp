@@ -73,13 +73,7 @@ template <class V, class T>
 
 // Adds each lane's count of depth-test passes to `lane_passes` (summed by
 // the caller once per chunk, not per piece).
-//
-// SpanMask: mask the lanes past the box's last column. Not needed when the
-// box ends inside the tile (the caller checks): those lanes then lie right
-// of the piece's (unclipped) box, so the exact edge test rejects them (setup
-// proved the edge values exact that far), and a rejected lane writes back
-// what it read, even where the group runs on into the next tile row.
-template <int L, bool Persp, bool SpanMask = true>
+template <int L, bool Persp>
 [[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                  typename Lanes<L>::U& lane_passes) {
   using F = typename Lanes<L>::F;
@@ -126,8 +120,7 @@ template <int L, bool Persp, bool SpanMask = true>
       const F z = z0 + f1 * dz1 + f2 * dz2;
       const F old = load_lanes<F>(depth + i);
       const U all = e0 | e1 | e2;
-      I pass = ((I)all >= 0) & (z < old);
-      if constexpr (SpanMask) pass &= lane_index <= span - xs;
+      const I pass = ((I)all >= 0) & (lane_index <= span - xs) & (z < old);
       store_lanes(depth + i, pass ? z : old);
       store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
       store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
@@ -273,10 +266,7 @@ template <int L, bool Persp>
       if (t.wide)
         fragments += raster_wide(t, tile, id, s, Persp);
       else {
-        if (t.x1 < tile.x0 + tile.w - 1)  // the box ends inside the tile
-          raster_narrow<L, Persp, false>(t, tile, id, s, lane_passes);
-        else
-          raster_narrow<L, Persp, true>(t, tile, id, s, lane_passes);
+        raster_narrow<L, Persp>(t, tile, id, s, lane_passes);
         if (++since_flush == kFlushPieces) {
           fragments += lane_sum<L>(lane_passes);
           lane_passes = typename Lanes<L>::U{};

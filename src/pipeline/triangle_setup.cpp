@@ -156,10 +156,12 @@ struct Emitter {
 // true (geometric) face normal, batched by material.
 struct FlatShader {
   const SetupInput& in;
-  ShadeBatch batch;
+  ShadeBatch batch;  // filled up to n (not zeroed: 9 KB a chunk for nothing)
   std::uint32_t tris[kShadeBatch];
   std::uint32_t material = 0;
   int n = 0;
+
+  explicit FlatShader(const SetupInput& input) : in(input) {}
 
   void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat) {
     if (n == kShadeBatch || (n > 0 && mat != material)) flush();
@@ -392,7 +394,7 @@ template <int L>
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
   Emitter emitter{in, out};
-  FlatShader flat{in, {}, {}, 0, 0};
+  FlatShader flat(in);
   const bool is_flat = in.shading == Shading::flat;
   FrontEnd<L> fe;
   std::uint8_t kind[L];  // 0 skip, 1 no clipping needed, 2 clip

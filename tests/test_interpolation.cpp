@@ -10,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <cmath>
+
 #include "shadelab/render.h"
 
 using namespace shadelab;
@@ -104,4 +106,37 @@ TEST(Interpolation, DepthMatchesTheRayHitsWindowDepth) {
     const double zndc = (fa + n) / (fa - n) + 2 * fa * n / ((fa - n) * p.z);
     EXPECT_NEAR(f.depth[f.index(x, y)], (zndc + 1) / 2, 1e-6) << x << "," << y;
   }
+}
+
+// Phong where the interpolated normal cancels out (here: every vertex normal
+// is zero) shades with the true face normal, in every instruction-set
+// variant: the same image, to 1/255, as vertex normals equal to the face
+// normal, and nowhere black or NaN.
+TEST(Interpolation, CancelledNormalsFallBackToTheFaceNormal) {
+  Scene s = rgb_triangle();
+  s.mesh.vertex_material.clear();
+  s.mesh.materials = {Material{}};
+  PointLight light;
+  light.position = vec3(0.5f, 0.5f, 2.0f);
+  s.lights = {Light{light}};
+  const vec3 face = glm::normalize(glm::cross(s.mesh.positions[1] - s.mesh.positions[0],
+                                              s.mesh.positions[2] - s.mesh.positions[0]));
+  RenderSettings rs;
+  rs.width = rs.height = 96, rs.shading = Shading::phong;
+  s.mesh.normals.assign(3, face);
+  const Frame ref = render(s, rs);
+  s.mesh.normals.assign(3, vec3(0));
+  const Frame f = render(s, rs);
+  int covered = 0;
+  for (std::size_t i = 0; i < f.color.size(); ++i) {
+    ASSERT_EQ(f.coverage[i], ref.coverage[i]);
+    if (!f.coverage[i]) continue;
+    ++covered;
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_TRUE(std::isfinite(f.color[i][c]));
+      EXPECT_NEAR(f.color[i][c], ref.color[i][c], 1.0f / 255.0f) << "pixel " << i;
+    }
+    EXPECT_GT(f.color[i].x, Material{}.ka.x) << "lit beyond ambient at pixel " << i;  // the light faces the front
+  }
+  EXPECT_GT(covered, 500);
 }

@@ -67,12 +67,15 @@ double cpu_ms(bool whole_process) {
 }
 
 // Renders the configs (same image size and mode, different thread counts)
-// with one Renderer, frame by frame in turn: 1 thread, 2 threads, 1, 2, ...
-// The machine drifts between a fast and a slow state over minutes (see
-// docs/performance.md); interleaving lets both thread counts see the same
-// states, so their ratio (the speed-up column) does not depend on which one
-// happened to run in the slow phase. One Renderer keeps the peak memory that
-// of one render.
+// with one Renderer, in turns of kTurn frames each: 1 thread, 2 threads, 1,
+// 2, ... The machine drifts between a fast and a slow state over minutes
+// (see docs/performance.md); taking turns lets both thread counts see the
+// same states, so their ratio (the speed-up column) does not depend on which
+// one happened to run in the slow phase. The first frame of each turn is not
+// counted: right after a switch the caches hold what the other thread count
+// left (alternating single frames made 1 thread look up to 25 % slower).
+// One Renderer keeps the peak memory that of one render.
+constexpr int kTurn = 5;
 std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
   RenderSettings rs;
   rs.width = cs[0].width, rs.height = cs[0].height, rs.shading = cs[0].shading;
@@ -89,19 +92,22 @@ std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
     std::vector<double> total, cpu, vert, setup, raster, shade;
   };
   std::vector<Samples> smp(cs.size());
-  for (int i = 0; i < g_frames; ++i)
+  for (int done = 0; done < g_frames; done += kTurn)
     for (std::size_t k = 0; k < cs.size(); ++k) {
       use(cs[k]);
+      r.render(scene);  // the switch's frame, not counted
       Samples& m = smp[k];
       const bool whole = cs[k].threads != 1;
-      const double c0 = cpu_ms(whole);
-      const auto t0 = std::chrono::steady_clock::now();
-      r.render(scene);
-      m.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      m.cpu.push_back(cpu_ms(whole) - c0);
-      const RenderStats& st = r.stats();
-      m.vert.push_back(st.ms_vertex), m.setup.push_back(st.ms_setup), m.raster.push_back(st.ms_raster),
-          m.shade.push_back(st.ms_shade);
+      for (int i = done; i < std::min(g_frames, done + kTurn); ++i) {
+        const double c0 = cpu_ms(whole);
+        const auto t0 = std::chrono::steady_clock::now();
+        r.render(scene);
+        m.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        m.cpu.push_back(cpu_ms(whole) - c0);
+        const RenderStats& st = r.stats();
+        m.vert.push_back(st.ms_vertex), m.setup.push_back(st.ms_setup), m.raster.push_back(st.ms_raster),
+            m.shade.push_back(st.ms_shade);
+      }
     }
   std::vector<Result> out(cs.size());
   for (std::size_t k = 0; k < cs.size(); ++k) {
@@ -184,8 +190,8 @@ void print_header() {
   std::printf("  build   : %s, compiler %s, flags -ffp-contract=off (no fast-math)\n", SHADELAB_BUILD_TYPE, __VERSION__);
   std::printf("  ISA     : %s\n", build_info::isa_summary().c_str());
   std::printf("  frames  : median/min/max of %d frames after %d warm-up frames, Renderer::render() wall time;\n"
-              "            the 1- and 2-thread rows of a mode render in turn, frame by frame\n\n",
-              g_frames, g_warmup);
+              "            the 1- and 2-thread rows of a mode take turns of %d frames (+1 uncounted)\n\n",
+              g_frames, g_warmup, kTurn);
 }
 
 void table() {

@@ -118,12 +118,14 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
       ASSERT_EQ((vb.outcode[idx.x] | vb.outcode[idx.y] | vb.outcode[idx.z]) & (kClipBits | kInvalid), 0) << "no clipping in this test";
       want[t] = expect(s, idx, w, h, cull);
     }
-    for (KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
+    for (KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512})
+    for (bool stream : {false, true}) {  // records written with plain or streaming stores
       if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa())) continue;
       set_kernel_isa(isa);
-      SCOPED_TRACE(std::string(kernel_isa_name(isa)) + (cull ? " cull" : ""));
+      SCOPED_TRACE(std::string(kernel_isa_name(isa)) + (cull ? " cull" : "") + (stream ? " streaming" : ""));
       TileGrid grid{64, (w + 63) / 64, (h + 63) / 64};
       SetupInput sin{&mesh, &vb, vp, grid, cull, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+      sin.stream_records = stream;
       SetupChunk chunk;
       std::vector<bool> seen(mesh.triangles.size(), false);
       for (std::uint32_t b = 0; b < mesh.triangles.size(); b += kChunkTriangles) {

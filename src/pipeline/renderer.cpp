@@ -107,7 +107,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (chunks.size() < chunk_count) chunks.resize(chunk_count);
   if (settings.shading == Shading::flat) flat_colors.resize(tri_count);
   SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
-                 flat_colors.data(), &env, &materials, model->shade};
+                 flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles};
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;

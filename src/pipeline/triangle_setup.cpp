@@ -6,6 +6,10 @@
 #include <cstring>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/geometric.hpp>
 
 #include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
@@ -32,9 +36,30 @@ bool is_top_left(std::int32_t dx, std::int32_t dy) { return dy < 0 || (dy == 0 &
 int pixel_lo(std::int32_t v) { return (v - kHalfPixel + kSubpixel - 1) >> kSubpixelBits; }  // first center >= v
 int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }                  // last center <= v
 
+// Appends a piece record: during setup out.tris is a buffer whose first
+// `used` records are this chunk's (it grows without a zero-fill, see
+// TriSetup's constructor, and gets its final size at the end).
+[[gnu::always_inline]] inline void append_record(SetupChunk& out, std::size_t& used, const TriSetup& t, bool stream) {
+  if (used == out.tris.size()) out.tris.resize(std::max<std::size_t>(kChunkTriangles, 2 * out.tris.size()));
+  TriSetup* dst = out.tris.data() + used++;
+#if defined(__SSE2__)
+  if (stream) {
+    const __m128i* src = reinterpret_cast<const __m128i*>(&t);
+    __m128i* d = reinterpret_cast<__m128i*>(dst);
+    _mm_stream_si128(d, _mm_load_si128(src));
+    _mm_stream_si128(d + 1, _mm_load_si128(src + 1));
+    _mm_stream_si128(d + 2, _mm_load_si128(src + 2));
+    _mm_stream_si128(d + 3, _mm_load_si128(src + 3));
+    return;
+  }
+#endif
+  *dst = t;
+}
+
 struct Emitter {
   const SetupInput& in;
   SetupChunk& out;
+  std::size_t& used;  // records in out.tris
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
   // pixel center or is culled. The cheap rejections come first: most
@@ -147,7 +172,7 @@ struct Emitter {
       r.remap = kNoRemap;
     }
     out.refs.push_back(r);
-    out.tris.push_back(t);
+    append_record(out, used, t, in.stream_records);
     return true;
   }
 };
@@ -359,7 +384,7 @@ struct FrontEnd {
 template <int L>
 [[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
                                              const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
-                                             SetupChunk& out) {
+                                             SetupChunk& out, std::size_t& used, bool stream) {
   const bool swapped = f.swap[j] != 0;
   const ScreenVertex& b = swapped ? c0 : b0;
   const ScreenVertex& c = swapped ? b0 : c0;
@@ -377,7 +402,7 @@ template <int L>
   t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
   t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
   out.refs.push_back({{idx.x, swapped ? idx.z : idx.y, swapped ? idx.y : idx.z}, tri, kNoRemap});
-  out.tris.push_back(t);
+  append_record(out, used, t, stream);
 }
 
 // One chunk: clip, set up and bin its triangles, L at a time. Compiled once
@@ -386,14 +411,15 @@ template <int L>
 template <int L>
 [[gnu::always_inline]] inline void setup_chunk_body(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end,
                                                     SetupChunk& out) {
-  out.tris.clear();
+  std::size_t used = 0;  // records written to out.tris (see append_record)
+  if (out.tris.size() < out.tris.capacity()) out.tris.resize(out.tris.capacity());
   out.refs.clear();
   out.remaps.clear();
   out.clipped = 0;
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
-  Emitter emitter{in, out};
+  Emitter emitter{in, out, used};
   FlatShader flat(in);
   const bool is_flat = in.shading == Shading::flat;
   FrontEnd<L> fe;
@@ -436,7 +462,8 @@ template <int L>
       if (kind[j] == 1) {
         if (fe.fast[j]) {
           emitted = fe.accept[j] != 0;
-          if (emitted) emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out);
+          if (emitted)
+            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, in.stream_records);
         } else {
           ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
           std::uint32_t verts[3] = {v.x, v.y, v.z};
@@ -472,6 +499,10 @@ template <int L>
     }
   }
   flat.flush();
+  out.tris.resize(used);
+#if defined(__SSE2__)
+  _mm_sfence();  // streaming stores are weakly ordered: complete them before other threads read the records
+#endif
   bin(in, out);
 }
 

@@ -24,6 +24,7 @@ namespace shadelab {
 // keeps the record at 64 bytes, which at 1M triangles saves a third of the
 // ~65 MB of records a frame writes and reads.)
 struct alignas(64) TriSetup {
+  TriSetup() {}  // no zero-fill: setup writes every field (and vectors of records grow without a write pass)
   std::int32_t X[3], Y[3];      // snapped window positions, 24.8 fixed point
   std::uint16_t x0, y0, x1, y1; // pixels whose centers may be covered, clamped to the image (inclusive)
   float z0, dz1, dz2;           // window depth at P = z0 + E_1(P) dz1 + E_2(P) dz2
@@ -98,7 +99,20 @@ struct SetupInput {
   const ShadeEnv* env;
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
+  // Write the piece records with streaming stores (see kStreamRecordsMaxTriangles).
+  bool stream_records = false;
 };
+
+// Meshes up to this many triangles get their piece records written with
+// streaming stores. Their records (64 bytes each, <= 16 MB a frame) are still
+// in both cores' caches from the previous frame's rasterization, and plain
+// stores must first take every line away from the other core; streaming
+// stores do not fetch the line. Measured with 2 threads, alternating turns
+// of frames in one process: 31.5k triangles -3 % frame time, 100k -6 %
+// (setup -21 %), 179k -1.4 %; at 316k (+1 %) and 1M (+2 %) the records have
+// left the caches by then and plain stores, which keep them in L3 for the
+// rasterizer, are better.
+inline constexpr std::uint32_t kStreamRecordsMaxTriangles = 262144;
 
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out);
 

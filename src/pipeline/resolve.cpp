@@ -43,10 +43,11 @@ struct PixelSource {
   }
 };
 
-// The same sums, a whole vertex at a time: a vertex's varyings are one
-// aligned vector (see VertexBuffers), so a pixel costs three vector loads and
-// five vector operations instead of one scalar load per attribute and vertex
-// (18 for phong). Same operations per float, so the same bits.
+// Interpolation, b0 a0 + b1 a1 + b2 a2 (glm's order of operations), a whole
+// vertex at a time: a vertex's varyings are one aligned vector (see
+// VertexBuffers), so a pixel costs three vector loads and five vector
+// operations instead of one scalar load per attribute and vertex (18 for
+// phong). Same operations per float, so the same bits.
 //
 // Gouraud (SSE2, baseline x86-64): a pixel's color from the 4-float vertex
 // colors a, b, c, clamped and stored to o[0..2]. The vertex colors are in
@@ -89,11 +90,8 @@ inline void store_colors(const ShadeBatch& sb, const std::uint32_t* __restrict t
   for (; j < n; ++j) out[ti[j]] = glm::vec3(sb.r[j], sb.g[j], sb.b[j]);
 }
 
-// Phong: position and normal of n visible pixels (tile indices ti) into the
-// batch, each b0 a0 + b1 a1 + b2 a2 (glm's order) over the piece's vertices;
-// the normal renormalized if asked. Returns whether a renormalized normal
-// came out zero (the interpolated normal cancelled out), so the caller looks
-// for those pixels only then.
+// The batch's normals made unit length (if Renormalize); returns whether
+// one came out zero (the interpolated normal cancelled out).
 template <bool Renormalize>
 [[gnu::always_inline]] inline bool renormalize(ShadeBatch& sb, int n) {
   int zero = 0;
@@ -107,6 +105,10 @@ template <bool Renormalize>
   return zero != 0;
 }
 
+// Phong: position and normal of n visible pixels (tile indices ti) into the
+// batch, each b0 a0 + b1 a1 + b2 a2 (glm's order) over the piece's vertices,
+// the normal renormalized if asked. Returns whether a renormalized normal
+// came out zero, so the caller looks for those pixels only then.
 using InterpFn = bool (*)(const PixelSource&, const std::uint32_t*, int, ShadeBatch&);
 
 // Baseline (SSE2): weights and vertex offsets into arrays first, then one

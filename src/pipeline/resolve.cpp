@@ -24,8 +24,7 @@ struct PixelSource {
   const PieceRef* const* chunk_refs;  // chunk_refs[c][i]: piece i of chunk c
   const std::vector<SetupChunk>* chunks;
   const float *B0, *B1, *B2;          // the tile's barycentric weights
-  const float* var;                   // varyings, `stride` floats a vertex
-  std::size_t stride;
+  const float* var;                   // varyings (kGouraudVaryings or kPhongVaryings floats a vertex)
 
   const PieceRef& piece(std::uint32_t i) const {
     const std::uint32_t id = vis[i];
@@ -120,7 +119,7 @@ bool interp_baseline(const PixelSource& src, const std::uint32_t* ti, int n, Sha
   for (int j = 0; j < n; ++j) {
     const PieceRef& t = src.piece(ti[j]);
     src.weights(t, ti[j], b0[j], b1[j], b2[j]);
-    o0[j] = t.v[0] * src.stride, o1[j] = t.v[1] * src.stride, o2[j] = t.v[2] * src.stride;
+    o0[j] = t.v[0] * kPhongVaryings, o1[j] = t.v[1] * kPhongVaryings, o2[j] = t.v[2] * kPhongVaryings;
   }
   float* const dst[6] = {sb.px, sb.py, sb.pz, sb.nx, sb.ny, sb.nz};
   for (int c = 0; c < 6; ++c) {
@@ -143,9 +142,10 @@ bool interp_baseline(const PixelSource& src, const std::uint32_t* ti, int n, Sha
   const PieceRef& t = src.piece(i);
   float b0, b1, b2;
   src.weights(t, i, b0, b1, b2);
-  constexpr std::size_t kStride = 8;  // phong's varyings (varying_stride)
-  const __m256 a = _mm256_load_ps(src.var + t.v[0] * kStride), b = _mm256_load_ps(src.var + t.v[1] * kStride),
-               c = _mm256_load_ps(src.var + t.v[2] * kStride);
+  static_assert(kPhongVaryings == 8, "one __m256 a vertex");
+  const __m256 a = _mm256_load_ps(src.var + t.v[0] * kPhongVaryings),
+               b = _mm256_load_ps(src.var + t.v[1] * kPhongVaryings),
+               c = _mm256_load_ps(src.var + t.v[2] * kPhongVaryings);
   return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(b0), a), _mm256_mul_ps(_mm256_set1_ps(b1), b)),
                        _mm256_mul_ps(_mm256_set1_ps(b2), c));
 }
@@ -257,13 +257,14 @@ struct Resolver {
     const PixelSource s = src;  // a local copy: the color stores cannot change it, so it stays in registers
     const std::uint32_t* __restrict ti = tidx;
     glm::vec3* __restrict o = out;
-    constexpr std::size_t kStride = 4;  // gouraud's varyings (varying_stride)
+    static_assert(kGouraudVaryings == 4, "one __m128 a vertex");
     for (std::size_t j = 0; j < count; ++j) {
       const std::uint32_t i = ti[j];
       const PieceRef& t = s.piece(i);
       float b0, b1, b2;
       s.weights(t, i, b0, b1, b2);
-      lerp_color(s.var + t.v[0] * kStride, s.var + t.v[1] * kStride, s.var + t.v[2] * kStride, b0, b1, b2, &o[i].x);
+      lerp_color(s.var + t.v[0] * kGouraudVaryings, s.var + t.v[1] * kGouraudVaryings, s.var + t.v[2] * kGouraudVaryings,
+                 b0, b1, b2, &o[i].x);
     }
   }
 
@@ -403,7 +404,7 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   }
   // Pass 2: the visible pixels only, into the tile's colors.
   const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, tile.w0.data(), tile.w1.data(),
-                        tile.w2.data(), in.vb->varyings.data(), static_cast<std::size_t>(in.vb->stride)};
+                        tile.w2.data(), in.vb->varyings.data()};
   const Resolver r{in, tcol, tidx, count, src};
   switch (in.shading) {
     case Shading::mask:

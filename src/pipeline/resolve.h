@@ -8,11 +8,11 @@
 //
 // Three passes per tile: (1) the background into a tile color buffer, the
 // list of visible pixels and, for rows with any, the barycentric weights
-// (whole rows in lanes, in place of the rasterizer's numerators); (2) only the visible pixels: gouraud pixel by pixel
-// (one vector per color), phong in batches of kShadeBatch (interpolation and
-// normalization in lanes, then the illumination model), into the tile
-// buffer; (3) depth, coverage and colors to the frame, row by row, with
-// streaming stores.
+// (whole rows in lanes, in place of the rasterizer's numerators); (2) only
+// the visible pixels: gouraud pixel by pixel (one vector per color), phong
+// in batches of kShadeBatch (interpolation and normalization in lanes, then
+// the illumination model), into the tile buffer; (3) depth, coverage and
+// colors to the frame, row by row, with streaming stores.
 #pragma once
 #include <vector>
 

@@ -36,16 +36,20 @@ bool is_top_left(std::int32_t dx, std::int32_t dy) { return dy < 0 || (dy == 0 &
 int pixel_lo(std::int32_t v) { return (v - kHalfPixel + kSubpixel - 1) >> kSubpixelBits; }  // first center >= v
 int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }                  // last center <= v
 
-// Appends a piece record: during setup out.tris is a buffer whose first
-// `used` records are this chunk's (it grows without a zero-fill, see
-// TriSetup's constructor, and gets its final size at the end).
+// Appends a piece record. Plain stores: push_back. Streaming stores: out.tris
+// is a buffer whose first `used` records are this chunk's (it grows without a
+// zero-fill, see TriSetup's constructor, and gets its final size at the end).
+#if defined(__SSE2__)
+inline constexpr bool kCanStream = true;
+#else
+inline constexpr bool kCanStream = false;  // no streaming stores: stream is always false
+#endif
 [[gnu::always_inline]] inline void append_record(SetupChunk& out, std::size_t& used, const TriSetup& t, bool stream) {
-  if (used == out.tris.size()) out.tris.resize(std::max<std::size_t>(kChunkTriangles, 2 * out.tris.size()));
-  TriSetup* dst = out.tris.data() + used++;
 #if defined(__SSE2__)
   if (stream) {
+    if (used == out.tris.size()) out.tris.resize(std::max<std::size_t>(kChunkTriangles, 2 * out.tris.size()));
     const __m128i* src = reinterpret_cast<const __m128i*>(&t);
-    __m128i* d = reinterpret_cast<__m128i*>(dst);
+    __m128i* d = reinterpret_cast<__m128i*>(out.tris.data() + used++);
     _mm_stream_si128(d, _mm_load_si128(src));
     _mm_stream_si128(d + 1, _mm_load_si128(src + 1));
     _mm_stream_si128(d + 2, _mm_load_si128(src + 2));
@@ -53,13 +57,14 @@ int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }      
     return;
   }
 #endif
-  *dst = t;
+  out.tris.push_back(t);
 }
 
 struct Emitter {
   const SetupInput& in;
   SetupChunk& out;
-  std::size_t& used;  // records in out.tris
+  std::size_t& used;  // streaming: records in out.tris
+  bool stream;        // see append_record
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
   // pixel center or is culled. The cheap rejections come first: most
@@ -172,7 +177,7 @@ struct Emitter {
       r.remap = kNoRemap;
     }
     out.refs.push_back(r);
-    append_record(out, used, t, in.stream_records);
+    append_record(out, used, t, stream);
     return true;
   }
 };
@@ -191,9 +196,9 @@ struct FlatShader {
   void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat) {
     if (n == kShadeBatch || (n > 0 && mat != material)) flush();
     material = mat;
-    const float* va = &in.vb->varyings[static_cast<std::size_t>(idx.x) * 3];
-    const float* vb = &in.vb->varyings[static_cast<std::size_t>(idx.y) * 3];
-    const float* vc = &in.vb->varyings[static_cast<std::size_t>(idx.z) * 3];
+    const float* va = &in.vb->varyings[idx.x * kFlatVaryings];
+    const float* vb = &in.vb->varyings[idx.y * kFlatVaryings];
+    const float* vc = &in.vb->varyings[idx.z * kFlatVaryings];
     const glm::vec3 a(va[0], va[1], va[2]), b(vb[0], vb[1], vb[2]), c(vc[0], vc[1], vc[2]);
     const glm::vec3 centroid = (a + b + c) / 3.0f;
     const glm::vec3 normal = safe_normalize(glm::cross(b - a, c - a));  // CCW winding faces outward
@@ -411,15 +416,19 @@ template <int L>
 template <int L>
 [[gnu::always_inline]] inline void setup_chunk_body(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end,
                                                     SetupChunk& out) {
-  std::size_t used = 0;  // records written to out.tris (see append_record)
-  if (out.tris.size() < out.tris.capacity()) out.tris.resize(out.tris.capacity());
+  const bool stream = kCanStream && in.stream_records;
+  std::size_t used = 0;  // streaming: records written to out.tris (see append_record)
+  if (stream)
+    out.tris.resize(out.tris.capacity());
+  else
+    out.tris.clear();
   out.refs.clear();
   out.remaps.clear();
   out.clipped = 0;
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
-  Emitter emitter{in, out, used};
+  Emitter emitter{in, out, used, stream};
   FlatShader flat(in);
   const bool is_flat = in.shading == Shading::flat;
   FrontEnd<L> fe;
@@ -463,7 +472,7 @@ template <int L>
         if (fe.fast[j]) {
           emitted = fe.accept[j] != 0;
           if (emitted)
-            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, in.stream_records);
+            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, stream);
         } else {
           ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
           std::uint32_t verts[3] = {v.x, v.y, v.z};
@@ -499,10 +508,12 @@ template <int L>
     }
   }
   flat.flush();
-  out.tris.resize(used);
+  if (stream) {
+    out.tris.resize(used);
 #if defined(__SSE2__)
-  _mm_sfence();  // streaming stores are weakly ordered: complete them before other threads read the records
+    _mm_sfence();  // streaming stores are weakly ordered: complete them before other threads read the records
 #endif
+  }
   bin(in, out);
 }
 

@@ -11,9 +11,9 @@ namespace shadelab {
 
 int varying_stride(Shading shading) {
   switch (shading) {
-    case Shading::flat: return 3;
-    case Shading::gouraud: return 4;
-    case Shading::phong: return 8;
+    case Shading::flat: return static_cast<int>(kFlatVaryings);
+    case Shading::gouraud: return static_cast<int>(kGouraudVaryings);
+    case Shading::phong: return static_cast<int>(kPhongVaryings);
     case Shading::mask: return 0;
   }
   return 0;
@@ -23,7 +23,7 @@ namespace {
 
 // Gouraud (OpenGL 1.x: per-vertex lighting, clamped per vertex): the
 // illumination model on the block's vertices, one call per run of one
-// material, colors to the varyings (4 floats per vertex, the last 0).
+// material, colors to the varyings (r, g, b, 0 per vertex).
 void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
   const Mesh& mesh = *in.mesh;
   const auto material = [&](int j) {
@@ -45,7 +45,7 @@ void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatc
     in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
     for (int j = j0; j < j1; ++j) {
       const int k = b == &w ? j : j - j0;
-      float* v = var + static_cast<std::size_t>(j) * 4;
+      float* v = var + static_cast<std::size_t>(j) * kGouraudVaryings;
       v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
     }
     j0 = j1;
@@ -129,11 +129,14 @@ struct VertexBlock {
     float* var = out.varyings.data() + first * stride;
     switch (in.shading) {
       case Shading::flat:
-        for (int j = 0; j < n; ++j) var[j * 3] = w.px[j], var[j * 3 + 1] = w.py[j], var[j * 3 + 2] = w.pz[j];
+        for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+          float* v = var + j * kFlatVaryings;
+          v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j];
+        }
         break;
       case Shading::phong:
-        for (int j = 0; j < n; ++j) {
-          float* v = var + j * 8;
+        for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+          float* v = var + j * kPhongVaryings;
           v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = w.nx[j], v[4] = w.ny[j], v[5] = w.nz[j];
           v[6] = 0.0f, v[7] = 0.0f;
         }

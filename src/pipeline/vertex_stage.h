@@ -2,6 +2,7 @@
 // and in Gouraud mode evaluate the illumination model at every vertex.
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct VertexStageInput {
   ShadeFn shade;                              // gouraud only
 };
 
+// Floats per vertex in VertexBuffers::varyings for each mode (see above).
+inline constexpr std::size_t kFlatVaryings = 3, kGouraudVaryings = 4, kPhongVaryings = 8;
 int varying_stride(Shading shading);
 
 // The clip-space position of vertex i, as the vertex stage computed it

@@ -108,8 +108,8 @@ struct SetupInput {
 // in both cores' caches from the previous frame's rasterization, and plain
 // stores must first take every line away from the other core; streaming
 // stores do not fetch the line. Measured with 2 threads, alternating turns
-// of frames in one process: 31.5k triangles -3 % frame time, 100k -6 %
-// (setup -21 %), 179k -1.4 %; at 316k (+1 %) and 1M (+2 %) the records have
+// of frames in one process: 31.5k triangles -3 % frame time, 100k -4 to
+// -7 % (setup -18 to -21 %), 179k -1.4 %; at 316k (+1 %) and 1M (+2 %) the records have
 // left the caches by then and plain stores, which keep them in L3 for the
 // rasterizer, are better.
 inline constexpr std::uint32_t kStreamRecordsMaxTriangles = 262144;

@@ -12,9 +12,19 @@
 
 namespace shadelab {
 
+// A parameter a model declares beyond k_a, k_d, k_s and m (e.g. a roughness).
+struct IlluminationParamInfo {
+  std::string name;     // as given to --param NAME=VALUE and in a material's "params"
+  std::string summary;  // one line
+  float default_value = 0.0f;
+  float min_value = 0.0f, max_value = 0.0f;  // the valid range
+  bool min_open = false, max_open = false;   // true: the bound itself is excluded, e.g. (0, 1]
+};
+
 struct IlluminationInfo {
   std::string name;     // as given to --lighting
   std::string summary;  // one line for --help
+  std::vector<IlluminationParamInfo> params;  // empty for the lecture's models
 };
 
 std::vector<IlluminationInfo> illumination_models();

@@ -10,6 +10,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "shadelab/analytic.h"
 #include "shadelab/light.h"
 #include "shadelab/limits.h"
 #include "shadelab/material.h"
@@ -57,6 +58,11 @@ Mesh default_model();
 std::vector<Light> default_lights(const Camera& camera, const Bounds& bounds);
 // A camera that frames `bounds` with the given field of view and aspect ratio.
 Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect);
+
+// An analytic shape has no mesh to frame: give the camera, its clipping
+// planes and the default lights the shape's bounds instead, wherever `spec`
+// (flags, scene file) says nothing.
+void frame_spec_for_shape(const AnalyticShape& shape, SceneSpec& spec);
 
 struct ResolvedScene {
   Scene scene;

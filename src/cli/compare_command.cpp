@@ -109,7 +109,7 @@ int run(const Args& a) {
   if (!a.shape.empty()) {
     if (base_spec.model) throw UsageError("the scene file names a model; --shape renders an analytic surface instead");
     shape = parse_shape(a.shape);
-    frame_for_shape(*shape, base_spec);
+    frame_spec_for_shape(*shape, base_spec);
   }
 
   // What each row shows: a model, or the shape at one level.

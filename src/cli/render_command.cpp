@@ -179,7 +179,7 @@ int run(RenderArgs& a) {
   if (!a.shape.empty()) {
     if (spec.model) throw UsageError("--shape renders an analytic surface; give either a model or --shape, not both");
     shape = parse_shape(a.shape);
-    frame_for_shape(*shape, spec);
+    frame_spec_for_shape(*shape, spec);
   }
 
   RenderSettings base;

@@ -71,35 +71,4 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
   if (f.cull) s.cull_back_faces = true;
 }
 
-void frame_for_shape(const AnalyticShape& s, SceneSpec& spec) {
-  const float extent = s.kind == AnalyticShape::Kind::plane ? 0.5f * s.size
-                       : s.kind == AnalyticShape::Kind::torus ? s.radius + s.minor_radius
-                                                              : s.radius;
-  Bounds b;
-  b.empty = false;
-  const float height = s.kind == AnalyticShape::Kind::sphere ? extent : s.kind == AnalyticShape::Kind::torus ? s.minor_radius : 0.0f;
-  b.min = s.center - glm::vec3(extent, height, extent);
-  b.max = s.center + glm::vec3(extent, height, extent);
-  const float aspect = spec.width && spec.height ? float(*spec.width) / float(*spec.height) : 800.0f / 600.0f;
-  const Camera framed = frame_bounds(b, spec.fov_y_deg.value_or(45.0f), aspect);
-  const bool own_eye = spec.eye.has_value();
-  if (!spec.eye) spec.eye = framed.eye;
-  if (!spec.target) spec.target = framed.target;
-  // Near and far must bracket the shape as seen from the eye actually used,
-  // not from the framed one (a given --eye may be much closer).
-  float near = framed.near, far = framed.far;
-  if (own_eye) {
-    const float d = glm::length(*spec.eye - s.center), r = glm::length(b.max - b.min) * 0.5f;
-    near = std::max(d - 1.5f * r, 1e-3f * (d + r));
-    far = d + 2.0f * r;
-  }
-  if (!spec.near) spec.near = near;
-  if (!spec.far) spec.far = std::max(far, *spec.near * 1.01f);  // a given --near beyond the shape still gets near < far
-  if (!spec.lights) {
-    Camera c = framed;
-    c.eye = *spec.eye, c.target = *spec.target;
-    spec.lights = default_lights(c, b);
-  }
-}
-
 }  // namespace shadelab::cli

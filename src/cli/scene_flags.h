@@ -31,9 +31,5 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const std::string& size_h
 // a scene file or the defaults fill them). Throws UsageError naming the flag.
 void apply_scene_flags(const SceneFlags& flags, SceneSpec& spec);
 
-// An analytic shape has no mesh to frame: give the camera, its clipping
-// planes and the default lights the shape's bounds instead, wherever the
-// flags and the scene file said nothing.
-void frame_for_shape(const AnalyticShape& shape, SceneSpec& spec);
 
 }  // namespace shadelab::cli

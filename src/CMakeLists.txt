@@ -19,11 +19,13 @@ add_library(shadelab_core
   io/image_io.cpp
   io/scene_file.cpp
   gen/generators.cpp
+  gen/lod.cpp
   compare/diff.cpp
   compare/convergence.cpp
   compare/bench_sweep.cpp
   compare/svg_chart.cpp
   compare/contact_sheet.cpp
+  compare/budget.cpp
   study/studies.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)
@@ -34,7 +36,7 @@ target_include_directories(shadelab_core
 target_link_libraries(shadelab_core
   PUBLIC  glm::glm
   PRIVATE $<BUILD_INTERFACE:shadelab_flags> tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
-          PkgConfig::STB OpenMP::OpenMP_CXX)
+          PkgConfig::STB OpenMP::OpenMP_CXX meshoptimizer::meshoptimizer)
 
 # The command-line tool on top of the library.
 add_executable(shadelab
@@ -48,6 +50,7 @@ add_executable(shadelab
   cli/bench_command.cpp
   cli/compare_command.cpp
   cli/study_command.cpp
+  cli/budget_command.cpp
 )
 target_include_directories(shadelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab PRIVATE shadelab::core shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 #include "cli/cli_common.h"
 
 #include <exception>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 
 #include "core/suggest.h"
@@ -39,6 +41,21 @@ void check_threads_flag(int threads) {
   if (threads < 0 || threads > kMaxThreads)
     throw UsageError("--threads: must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads) +
                      " (0 = all cores)");
+}
+
+std::string command_line(const std::string& fallback) {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string cmd;
+  for (std::size_t start = 0; start < raw.size();) {
+    std::size_t end = raw.find('\0', start);
+    if (end == std::string::npos) end = raw.size();
+    const std::string arg = cmd.empty() ? "shadelab" : raw.substr(start, end - start);
+    const bool plain = !arg.empty() && arg.find_first_of(" \t\"'\\$`*?;&|<>()") == std::string::npos;
+    cmd += (cmd.empty() ? "" : " ") + (plain ? arg : "'" + arg + "'");
+    start = end + 1;
+  }
+  return cmd.empty() ? fallback : cmd;
 }
 
 std::string closest(const std::string& word, const std::vector<std::string>& candidates) {

@@ -23,6 +23,10 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
 // A --threads value: UsageError unless in [0, kMaxThreads] (0 = all cores).
 void check_threads_flag(int threads);
 
+// The command line as run (from /proc/self/cmdline, quoted where needed), for
+// JSON reports that say how to reproduce them; `fallback` when unreadable.
+std::string command_line(const std::string& fallback);
+
 // The text appended to every --help: exit codes.
 extern const char* const kExitCodesHelp;
 
@@ -35,5 +39,6 @@ void add_convergence_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
 void add_study_command(CLI::App& app, int& exit_code);
+void add_budget_command(CLI::App& app, int& exit_code);
 
 }  // namespace shadelab::cli

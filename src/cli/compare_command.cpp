@@ -73,21 +73,7 @@ int run(const Args& a) {
       throw UsageError("output " + a.output + " is the input file " + m);
   }
 
-  std::vector<Shading> modes;
-  {
-    std::string cur;
-    for (std::size_t i = 0; i <= a.modes.size(); ++i) {
-      if (i < a.modes.size() && a.modes[i] != ',') {
-        cur += a.modes[i];
-        continue;
-      }
-      Shading s;
-      if (!parse_shading(cur, s) || s == Shading::mask)
-        throw UsageError("--modes: unknown mode '" + cur + "' (flat, gouraud, phong)");
-      modes.push_back(s);
-      cur.clear();
-    }
-  }
+  const std::vector<Shading> modes = parse_modes(a.modes, "--modes");
   std::vector<int> levels;
   if (!a.shape.empty()) {
     for (float v : parse_float_list(a.levels.empty() ? "16" : a.levels, "--levels")) {

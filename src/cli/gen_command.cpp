@@ -1,5 +1,6 @@
 // `shadelab gen SHAPE [params] -o FILE.obj`: writes a procedural mesh with
 // exact normals, the reference models for the shading comparisons.
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include "cli/cli_common.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
+#include "shadelab/lod.h"
+#include "shadelab/obj_loader.h"
 #include "shadelab/scene_file.h"
 
 namespace shadelab::cli {
@@ -31,6 +34,10 @@ struct GenOptions {
   float size = 2.0f;  // cube, plane: edge length, so both span [-1, 1] like the unit sphere
   int subdiv = 1;
   std::string diagonal = "forward";
+  // lod
+  std::string model, normals = "carried";
+  long long triangles = 0;
+  double ratio = 0;
 };
 
 std::string fmt(float v) {  // shortest exact text, so the header reproduces the file
@@ -145,6 +152,52 @@ void add_gen_command(CLI::App& app, int& exit_code) {
     p = " --size " + fmt(o->size) + " --subdiv " + std::to_string(o->subdiv) + " --diagonal " + o->diagonal;
     return make_plane(c, o->size, o->subdiv, o->diagonal == "backward" ? Diagonal::backward : Diagonal::forward);
   }));
+
+  // gen lod: one level of detail of an OBJ model (src/gen/lod.cpp).
+  CLI::App* lod = gen->add_subcommand("lod", "One level of detail of an OBJ model, simplified with meshoptimizer");
+  lod->add_option("model", o->model, "OBJ model to simplify")->required();
+  lod->add_option("-o,--output", o->output, "Output OBJ file (replaced atomically)")->required();
+  auto* tri = lod->add_option("--triangles", o->triangles, "At most this many triangles");
+  auto* ratio = lod->add_option("--ratio", o->ratio, "At most this fraction of the model's triangles, in (0, 1)");
+  tri->excludes(ratio);
+  lod->add_option("--normals", o->normals, "carried (the original's, creases kept) | recomputed (area-weighted smooth)")
+      ->check(CLI::IsMember({"carried", "recomputed"}))
+      ->capture_default_str();
+  lod->footer(kExitCodesHelp);
+  lod->callback([o, &exit_code] {
+    exit_code = guarded([&] {
+      check_output_name(o->output);
+      if ((o->triangles > 0) == (o->ratio > 0)) throw UsageError("gen lod: give --triangles N (N >= 1) or --ratio R (0 < R < 1)");
+      if (o->ratio > 0 && !(o->ratio < 1)) throw UsageError("gen lod: --ratio must be in (0, 1), got " + std::to_string(o->ratio));
+      std::error_code ec;
+      if (std::filesystem::exists(o->output, ec) && std::filesystem::equivalent(o->output, o->model, ec))
+        throw UsageError("output " + o->output + " is the input file " + o->model);
+      const ObjLoadResult in = load_obj(o->model);
+      for (const std::string& w : in.warnings) warn(w);
+      const std::size_t n = in.mesh.triangle_count();
+      const std::size_t budget = o->ratio > 0 ? std::max<std::size_t>(1, std::size_t(std::floor(double(n) * o->ratio)))
+                                              : std::size_t(o->triangles);
+      if (budget >= n)
+        throw UsageError("gen lod: " + o->model + " has " + std::to_string(n) + " triangles; a level of detail needs fewer than that (asked " +
+                         std::to_string(budget) + ")");
+      LodOptions opt;
+      opt.normals = o->normals == "recomputed" ? LodNormals::recomputed : LodNormals::carried;
+      const LodLevel level = simplify_mesh(in.mesh, budget, opt);
+      if (level.mesh.triangle_count() >= n)
+        throw UsageError("gen lod: " + o->model + " cannot get smaller than its " + std::to_string(n) + " triangles");
+      if (level.mesh.triangle_count() > budget)
+        warn("gen lod: meshoptimizer stopped at " + std::to_string(level.mesh.triangle_count()) + " triangles, above the budget of " +
+             std::to_string(budget));
+      const std::string header = "shadelab gen lod " + std::filesystem::path(o->model).filename().string() + " --triangles " +
+                                 std::to_string(budget) + " --normals " + o->normals + "\nmeshoptimizer " +
+                                 (level.sloppy ? "simplifySloppy" : "simplify") + (level.border_locked ? ", border locked" : "") +
+                                 ", relative error " + fmt(level.relative_error) + "; materials are not written";
+      write_obj(o->output, level.mesh, header, true);
+      std::cerr << "shadelab: lod: " << n << " -> " << level.mesh.triangle_count() << " triangles, " << level.mesh.vertex_count()
+                << " vertices -> " << o->output << "\n";
+      return static_cast<int>(kExitOk);
+    });
+  });
 }
 
 }  // namespace shadelab::cli

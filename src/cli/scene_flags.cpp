@@ -71,4 +71,20 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
   if (f.cull) s.cull_back_faces = true;
 }
 
+std::vector<Shading> parse_modes(const std::string& text, const std::string& flag) {
+  std::vector<Shading> modes;
+  std::string cur;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size() && text[i] != ',') {
+      cur += text[i];
+      continue;
+    }
+    Shading s;
+    if (!parse_shading(cur, s) || s == Shading::mask) throw UsageError(flag + ": unknown mode '" + cur + "' (flat, gouraud, phong)");
+    modes.push_back(s);
+    cur.clear();
+  }
+  return modes;
+}
+
 }  // namespace shadelab::cli

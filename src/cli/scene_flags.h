@@ -31,5 +31,9 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const std::string& size_h
 // a scene file or the defaults fill them). Throws UsageError naming the flag.
 void apply_scene_flags(const SceneFlags& flags, SceneSpec& spec);
 
+// A --modes list, "flat,gouraud,phong" (any subset, in order; mask is not a
+// shading mode to compare). Throws UsageError naming `flag`.
+std::vector<Shading> parse_modes(const std::string& text, const std::string& flag);
+
 
 }  // namespace shadelab::cli

@@ -1,0 +1,644 @@
+// The budget search: per mode and per sampling setting (area-light samples,
+// super-sampling), the least geometry meeting the target, found by an
+// exponential search up the geometry ladder and a bisection back, with the
+// neighbour below the answer verified; then every candidate is timed and the
+// fastest wins.
+#include "shadelab/budget.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <tuple>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "shadelab/contact_sheet.h"
+#include "shadelab/convergence.h"
+#include "shadelab/diff.h"
+#include "shadelab/error.h"
+
+namespace shadelab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The same colours and markers as the bench charts, so a mode looks the same everywhere.
+const char* mode_color(Shading m) {
+  switch (m) {
+    case Shading::flat: return "#2ca02c";
+    case Shading::gouraud: return "#1f77b4";
+    case Shading::phong: return "#d62728";
+    default: return "#7f7f7f";
+  }
+}
+const char* mode_marker(Shading m) {
+  switch (m) {
+    case Shading::flat: return "square";
+    case Shading::gouraud: return "triangle";
+    default: return "circle";
+  }
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? kNaN : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+bool has_area_lights(const Scene& s) {
+  for (const Light& l : s.lights)
+    if (std::holds_alternative<AreaLight>(l)) return true;
+  return false;
+}
+
+void set_area_samples(Scene& s, int n) {
+  for (Light& l : s.lights)
+    if (auto* a = std::get_if<AreaLight>(&l)) a->samples_u = a->samples_v = n;
+}
+
+// An image at output size with its coverage: a pixel is covered when any of
+// its k x k sub-samples is.
+struct Shot {
+  Image image;
+  Coverage coverage;
+};
+Shot shot_of(const Frame& f, int k) {
+  Shot s{box_downsample(f, k), {}};
+  s.coverage.assign(std::size_t(s.image.width) * std::size_t(s.image.height), 0);
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x)
+      if (f.coverage[f.index(x, y)]) s.coverage[std::size_t(y / k) * std::size_t(s.image.width) + std::size_t(x / k)] = 1;
+  return s;
+}
+
+double metric_of(const BudgetTarget& t, const BudgetError& e) {
+  switch (t.metric) {
+    case BudgetTarget::Metric::rmse: return e.rmse;
+    case BudgetTarget::Metric::max: return e.max_abs;
+    case BudgetTarget::Metric::over: return e.over_percent;
+  }
+  return kNaN;
+}
+
+std::string metric_title(const BudgetTarget& t) {
+  switch (t.metric) {
+    case BudgetTarget::Metric::rmse: return "RMSE";
+    case BudgetTarget::Metric::max: return "max error";
+    case BudgetTarget::Metric::over: return "% pixels over " + fmt("%.4g", t.threshold);
+  }
+  return "";
+}
+
+std::string target_text(const BudgetTarget& t) {
+  const std::string region = std::string(" over the ") + budget_region_name(t.region) + " region";
+  if (t.metric == BudgetTarget::Metric::over)
+    return "at most " + fmt("%.4g", t.value) + "% of pixels differ by more than " + fmt("%.4g", t.threshold) + region;
+  return metric_title(t) + " <= " + fmt("%.4g", t.value) + region;
+}
+
+std::string count_text(double n) {
+  char buf[32];
+  if (n < 1000) std::snprintf(buf, sizeof buf, "%.0f", n);
+  else if (n < 1e6) std::snprintf(buf, sizeof buf, "%.3gk", n / 1e3);
+  else std::snprintf(buf, sizeof buf, "%.3gM", n / 1e6);
+  return buf;
+}
+
+// The geometry ladder, smallest first: tessellation levels of the shape, or
+// the OBJ model's levels of detail.
+class Geometry {
+ public:
+  explicit Geometry(const BudgetConfig& c) : c_(c) {
+    if (c.shape) return;
+    ladder_ = lod_ladder(c.scene.mesh, c.steps, c.lod);
+    std::reverse(ladder_.begin(), ladder_.end());
+  }
+  int size() const { return c_.shape ? c_.max_level - c_.min_level + 1 : int(ladder_.size()); }
+  int level(int g) const { return c_.shape ? c_.min_level + g : 0; }
+  int lod(int g) const { return c_.shape ? -1 : size() - 1 - g; }
+  // The next rung of the exponential search: double the level (shapes) or
+  // step twice as far down the already geometric ladder (OBJ).
+  int gallop(int g, int step) const { return c_.shape ? level(g) * 2 - c_.min_level : g + step; }
+  Mesh mesh(int g) const {
+    if (!c_.shape) return ladder_[std::size_t(g)].mesh;
+    Mesh m = tessellate(*c_.shape, level(g));
+    m.materials = c_.scene.mesh.materials;
+    return m;
+  }
+  std::vector<std::size_t> ladder_triangles() const {
+    std::vector<std::size_t> out;
+    for (auto it = ladder_.rbegin(); it != ladder_.rend(); ++it) out.push_back(it->mesh.triangle_count());
+    return out;
+  }
+
+ private:
+  const BudgetConfig& c_;
+  std::vector<LodLevel> ladder_;
+};
+
+class Search {
+ public:
+  Search(const BudgetConfig& c, const Geometry& geo) : c_(c), geo_(geo), renderer_(c.settings), work_(c.scene) {}
+
+  void render_reference() {
+    Scene ref = c_.scene;
+    if (has_area_lights(ref)) set_area_samples(ref, c_.reference_area_samples);
+    RenderSettings rs = c_.settings;
+    rs.width *= c_.max_ssaa, rs.height *= c_.max_ssaa;
+    rs.shading = Shading::phong;
+    Frame f;
+    if (c_.shape) {
+      render_analytic(*c_.shape, ref, rs, f);
+      reference_ = shot_of(f, c_.max_ssaa);
+    } else {
+      renderer_.set_settings(rs);
+      reference_ = shot_of(renderer_.render(ref), c_.max_ssaa);
+    }
+  }
+
+  // Renders (or recalls) one configuration and measures its error.
+  const BudgetPoint& eval(Shading mode, int g, int n, int k) {
+    const auto key = std::make_tuple(int(mode), g, n, k);
+    if (auto it = cache_.find(key); it != cache_.end()) return points_[it->second];
+    use(g, n);
+    BudgetPoint p;
+    p.mode = mode, p.level = geo_.level(g), p.lod = geo_.lod(g), p.triangles = work_.mesh.triangle_count();
+    p.area_samples = n, p.ssaa = k;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Shot s = render(mode, k);
+    p.ms_median = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    p.frames = 1;
+    const double thr = c_.target.metric == BudgetTarget::Metric::over ? c_.target.threshold : kDefaultDiffThreshold;
+    p.on_union = budget_error(s.image, s.coverage, reference_.image, reference_.coverage, BudgetTarget::Region::union_, thr);
+    p.on_common = budget_error(s.image, s.coverage, reference_.image, reference_.coverage, BudgetTarget::Region::common, thr);
+    p.error = metric_of(c_.target, c_.target.region == BudgetTarget::Region::union_ ? p.on_union : p.on_common);
+    p.meets = p.error <= c_.target.value;
+    ++renders_[int(mode)];
+    cache_[key] = points_.size();
+    points_.push_back(p);
+    if (progress_) progress_(BudgetProgress{mode, &points_.back(), renders_[int(mode)]});
+    return points_.back();
+  }
+
+  // Steady-state time of one configuration: one untimed frame, then the median of c.frames.
+  void time(BudgetPoint& p, int g) {
+    use(g, p.area_samples);
+    render(p.mode, p.ssaa);
+    std::vector<double> ms;
+    for (int i = 0; i < c_.frames; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      render(p.mode, p.ssaa);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    p.ms_median = median_of(ms);
+    p.frames = c_.frames;
+    points_[cache_.at(std::make_tuple(int(p.mode), g, p.area_samples, p.ssaa))] = p;
+  }
+
+  // The least geometry at or above `lower` meeting the target with n samples
+  // and factor k, or -1. Exponential search up from `lower`, bisection back
+  // down, then the neighbour below is verified; where it also meets the
+  // target (error not monotone there) the search keeps stepping down.
+  int least(Shading mode, int n, int k, int lower) {
+    const int top = geo_.size() - 1;
+    int fail = lower - 1, pass = -1;
+    for (int g = lower, step = 1;; step *= 2) {
+      if (eval(mode, g, n, k).meets) {
+        pass = g;
+        break;
+      }
+      fail = g;
+      if (g == top) return -1;
+      g = std::min(top, std::max(g + 1, geo_.gallop(g, step)));
+    }
+    while (pass - fail > 1) {
+      int mid = (pass + fail) / 2;
+      if (c_.shape && fail >= 0) {  // levels: the geometric midpoint, since error falls like a power of the level
+        const double lv = std::sqrt(double(geo_.level(fail)) * double(geo_.level(pass)));
+        mid = std::clamp(int(std::lround(lv)) - c_.min_level, fail + 1, pass - 1);
+      }
+      (eval(mode, mid, n, k).meets ? pass : fail) = mid;
+    }
+    while (pass > 0 && eval(mode, pass - 1, n, k).meets) --pass;
+    return pass;
+  }
+
+  const std::vector<BudgetPoint>& points() const { return points_; }
+  std::vector<BudgetPoint> points_of(Shading mode) const {
+    std::vector<BudgetPoint> out;
+    for (const BudgetPoint& p : points_)
+      if (p.mode == mode) out.push_back(p);
+    return out;
+  }
+  int renders(Shading mode) const {
+    auto it = renders_.find(int(mode));
+    return it == renders_.end() ? 0 : it->second;
+  }
+  std::optional<BudgetPoint> find(Shading mode, int g, int n, int k) const {
+    auto it = cache_.find(std::make_tuple(int(mode), g, n, k));
+    if (it == cache_.end()) return std::nullopt;
+    return points_[it->second];
+  }
+  BudgetProgressFn progress_;
+
+ private:
+  void use(int g, int n) {
+    if (g != current_g_) work_.mesh = geo_.mesh(g), current_g_ = g;
+    if (n > 0) set_area_samples(work_, n);
+  }
+  Shot render(Shading mode, int k) {
+    RenderSettings rs = c_.settings;
+    rs.shading = mode;
+    rs.width *= k, rs.height *= k;
+    renderer_.set_settings(rs);
+    return shot_of(renderer_.render(work_), k);
+  }
+
+  const BudgetConfig& c_;
+  const Geometry& geo_;
+  Renderer renderer_;
+  Scene work_;
+  int current_g_ = -1;
+  Shot reference_;
+  std::map<std::tuple<int, int, int, int>, std::size_t> cache_;
+  std::vector<BudgetPoint> points_;
+  std::map<int, int> renders_;
+};
+
+int geometry_index(const BudgetConfig& c, const BudgetPoint& p, int ladder_size) {
+  return c.shape ? p.level - c.min_level : ladder_size - 1 - p.lod;
+}
+
+void check_config(const BudgetConfig& c) {
+  const BudgetTarget& t = c.target;
+  if (!(t.value > 0) || !std::isfinite(t.value)) throw UsageError("budget: the target must be a finite number > 0, got " + fmt("%g", t.value));
+  if (t.metric == BudgetTarget::Metric::over) {
+    if (!(t.threshold > 0) || !std::isfinite(t.threshold))
+      throw UsageError("budget: --target-over T:P needs a threshold T > 0, got " + fmt("%g", t.threshold));
+    if (t.value >= 100) throw UsageError("budget: --target-over T:P needs P < 100 percent, got " + fmt("%g", t.value));
+  }
+  if (c.modes.empty()) throw UsageError("budget: no modes to search");
+  for (Shading m : c.modes)
+    if (m == Shading::mask) throw UsageError("budget: mask mode has no shading to budget");
+  if (c.shape && (c.min_level < 3 || c.max_level < c.min_level || c.max_level > 4096))
+    throw UsageError("budget: levels must satisfy 3 <= min <= max <= 4096");
+  if (c.shape && c.shape->kind == AnalyticShape::Kind::plane && c.min_level < 1) throw UsageError("budget: plane levels start at 1");
+  if (!c.shape && (c.steps < 2 || c.steps > 256)) throw UsageError("budget: --steps must be in [2, 256]");
+  if (c.reference_area_samples < 1 || c.reference_area_samples > 64)
+    throw UsageError("budget: --reference-samples must be in [1, 64]");
+  if (c.max_ssaa < 1 || c.max_ssaa > 8) throw UsageError("budget: --max-ssaa must be in [1, 8]");
+  if (c.frames < 1 || c.frames > 1000) throw UsageError("budget: --frames must be in [1, 1000]");
+  if (!c.shape && c.scene.mesh.triangles.empty()) throw UsageError("budget: the model has no triangles");
+}
+
+}  // namespace
+
+const char* budget_metric_name(BudgetTarget::Metric m) {
+  switch (m) {
+    case BudgetTarget::Metric::rmse: return "rmse";
+    case BudgetTarget::Metric::max: return "max";
+    case BudgetTarget::Metric::over: return "over";
+  }
+  return "?";
+}
+const char* budget_region_name(BudgetTarget::Region r) { return r == BudgetTarget::Region::union_ ? "union" : "common"; }
+
+BudgetError budget_error(const Image& image, const Coverage& coverage, const Image& ref, const Coverage& ref_coverage,
+                         BudgetTarget::Region region, double threshold) {
+  DiffResult d;
+  if (region == BudgetTarget::Region::union_) {
+    // Uncovered pixels hold the background colour in both images, so a
+    // silhouette that is off counts as the difference it makes.
+    Coverage either(coverage.size());
+    for (std::size_t i = 0; i < either.size(); ++i) either[i] = coverage[i] | ref_coverage[i];
+    d = diff_images(image, ref, either, either, threshold);
+  } else {
+    d = diff_images(image, ref, coverage, ref_coverage, threshold);
+  }
+  BudgetError e;
+  e.rmse = d.rmse, e.max_abs = d.max_abs, e.over_percent = 100.0 * d.over_threshold_fraction, e.pixels = d.compared_pixels;
+  return e;
+}
+
+BudgetResult run_budget(const BudgetConfig& c, const BudgetProgressFn& progress) {
+  check_config(c);
+  const Geometry geo(c);  // OBJ: builds the ladder (UsageError when the model cannot get smaller)
+  Search search(c, geo);
+  search.progress_ = progress;
+  search.render_reference();
+
+  BudgetResult r;
+  const bool area = has_area_lights(c.scene);
+  std::vector<int> samples{0};
+  if (area) {
+    samples.clear();
+    for (int n = c.reference_area_samples; n >= 1; --n) samples.push_back(n);
+    for (int n = 1; n <= c.reference_area_samples; ++n) r.area_samples_searched.push_back(n);
+  }
+  if (c.max_ssaa > 1)
+    for (int k = 1; k <= c.max_ssaa; ++k) r.ssaa_searched.push_back(k);
+  r.reference_area_samples = area ? c.reference_area_samples : 0;
+  r.ladder_triangles = c.shape ? std::vector<std::size_t>{} : geo.ladder_triangles();
+  if (c.shape) r.levels_lo = c.min_level, r.levels_hi = c.max_level;
+  const std::string sampling = std::string(area ? ", every area light at " + std::to_string(c.reference_area_samples) + "x" +
+                                                      std::to_string(c.reference_area_samples) + " samples"
+                                                : "") +
+                               (c.max_ssaa > 1 ? ", " + std::to_string(c.max_ssaa) + "x" + std::to_string(c.max_ssaa) + " super-sampled" : "");
+  r.reference = c.shape ? "the ray-cast analytic " + shape_to_string(*c.shape) + " (exact)" + sampling
+                        : "the original mesh (" + std::to_string(c.scene.mesh.triangle_count()) + " triangles) in Phong mode" + sampling;
+
+  for (Shading mode : c.modes) {
+    BudgetModeResult m;
+    m.mode = mode;
+    std::vector<std::pair<BudgetPoint, int>> candidates;  // point, geometry index
+    for (int k = 1; k <= c.max_ssaa; ++k) {
+      // Fewer samples never need less geometry, so each sample count starts
+      // its search at the previous one's answer.
+      int lower = 0;
+      for (int n : samples) {
+        const int g = search.least(mode, n, k, lower);
+        if (g < 0) break;
+        candidates.emplace_back(*search.find(mode, g, n, k), g);
+        lower = g;
+      }
+    }
+    for (auto& [p, g] : candidates) search.time(p, g);
+    const std::pair<BudgetPoint, int>* best = nullptr;
+    for (const auto& cand : candidates)
+      if (!best || cand.first.ms_median < best->first.ms_median) best = &cand;
+    if (best) {
+      const auto [p, g] = *best;
+      m.chosen = p;
+      if (g > 0) m.next_smaller = search.eval(mode, g - 1, p.area_samples, p.ssaa);
+      if (p.area_samples > 1) m.fewer_samples = search.eval(mode, g, p.area_samples - 1, p.ssaa);
+      if (p.ssaa > 1) m.lower_ssaa = search.eval(mode, g, p.area_samples, p.ssaa - 1);
+    }
+    for (const auto& cand : candidates) m.candidates.push_back(cand.first);
+    m.points = search.points_of(mode);
+    m.renders = search.renders(mode);
+    m.best_error = std::numeric_limits<double>::infinity();
+    for (const BudgetPoint& p : m.points) m.best_error = std::min(m.best_error, p.error);
+    r.modes.push_back(std::move(m));
+  }
+
+  for (std::size_t i = 0; i < r.modes.size(); ++i)
+    if (r.modes[i].chosen && (r.recommended < 0 || r.modes[i].chosen->ms_median < r.modes[std::size_t(r.recommended)].chosen->ms_median))
+      r.recommended = int(i);
+  for (BudgetModeResult& m : r.modes) {
+    if (!m.chosen) {
+      m.verdict = "never reaches the target in the range searched (best " + metric_title(c.target) + " " + fmt("%.4g", m.best_error) + ")";
+      continue;
+    }
+    if (r.recommended < 0 || &m == &r.modes[std::size_t(r.recommended)]) continue;
+    const BudgetPoint& w = *r.modes[std::size_t(r.recommended)].chosen;
+    const BudgetPoint& p = *m.chosen;
+    const double tri = double(p.triangles) / double(std::max<std::size_t>(w.triangles, 1));
+    const double ms = p.ms_median / w.ms_median;
+    if (p.triangles > w.triangles) m.verdict = "needs " + fmt("%.3g", tri) + "x the triangles (" + count_text(double(p.triangles)) + ") and " +
+                                               fmt("%.3g", ms) + "x the time";
+    else m.verdict = "needs " + (p.triangles == w.triangles ? std::string("as many") : fmt("%.3g", tri) + "x the") +
+                     " triangles but " + fmt("%.3g", ms) + "x the time (shading costs more per pixel)";
+    if (p.area_samples > w.area_samples && w.area_samples > 0)
+      m.verdict += ", " + std::to_string(p.area_samples) + "x" + std::to_string(p.area_samples) + " area-light samples";
+    if (p.ssaa > w.ssaa) m.verdict += ", " + std::to_string(p.ssaa) + "x" + std::to_string(p.ssaa) + " super-sampling";
+  }
+  if (r.recommended >= 0) {
+    const BudgetPoint& w = *r.modes[std::size_t(r.recommended)].chosen;
+    const double u = metric_of(c.target, w.on_union), cm = metric_of(c.target, w.on_common);
+    r.limited_by = u > 2 * cm ? "the silhouette: the union-region error (" + fmt("%.4g", u) + ") is more than twice the common-region error (" +
+                                    fmt("%.4g", cm) + "); no shading mode fixes a polygonal outline, only more triangles do"
+                              : "the shading: the union-region error (" + fmt("%.4g", u) + ") is close to the common-region error (" +
+                                    fmt("%.4g", cm) + "), so the outline is not what costs triangles";
+    r.recommended_mesh = geo.mesh(geometry_index(c, w, geo.size()));
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// Reports
+
+namespace {
+
+std::string point_text(const BudgetConfig& c, const BudgetPoint& p) {
+  std::string s = c.shape ? "level " + std::to_string(p.level) + " (" + count_text(double(p.triangles)) + " triangles)"
+                          : count_text(double(p.triangles)) + " triangles (LOD " + std::to_string(p.lod) + ")";
+  if (p.area_samples > 0) s += ", " + std::to_string(p.area_samples) + "x" + std::to_string(p.area_samples) + " area samples";
+  if (p.ssaa > 1) s += ", " + std::to_string(p.ssaa) + "x" + std::to_string(p.ssaa) + " SSAA";
+  return s;
+}
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json error_json(const BudgetError& e) {
+  return {{"rmse", num(e.rmse)}, {"max", num(e.max_abs)}, {"over_percent", num(e.over_percent)}, {"pixels", e.pixels}};
+}
+
+nlohmann::json point_json(const BudgetConfig& c, const BudgetPoint& p) {
+  nlohmann::json j = {{"mode", shading_name(p.mode)},
+                      {"triangles", p.triangles},
+                      {"level", c.shape ? nlohmann::json(p.level) : nlohmann::json(nullptr)},
+                      {"lod", c.shape ? nlohmann::json(nullptr) : nlohmann::json(p.lod)},
+                      {"area_samples", p.area_samples > 0 ? nlohmann::json(p.area_samples) : nlohmann::json(nullptr)},
+                      {"ssaa", p.ssaa},
+                      {"error", num(p.error)},
+                      {"meets", p.meets},
+                      {"union", error_json(p.on_union)},
+                      {"common", error_json(p.on_common)},
+                      {"ms_median", num(p.ms_median)},
+                      {"frames", p.frames}};
+  return j;
+}
+
+nlohmann::json short_json(const BudgetConfig& c, const std::optional<BudgetPoint>& p) {
+  if (!p) return nullptr;
+  return {{"triangles", p->triangles},
+          {"level", c.shape ? nlohmann::json(p->level) : nlohmann::json(nullptr)},
+          {"lod", c.shape ? nlohmann::json(nullptr) : nlohmann::json(p->lod)},
+          {"area_samples", p->area_samples > 0 ? nlohmann::json(p->area_samples) : nlohmann::json(nullptr)},
+          {"ssaa", p->ssaa},
+          {"error", num(p->error)},
+          {"meets", p->meets}};
+}
+
+}  // namespace
+
+std::string budget_summary(const BudgetConfig& c, const BudgetResult& r) {
+  std::ostringstream o;
+  o << "budget: " << (c.shape ? shape_to_string(*c.shape) : "model") << " at " << c.settings.width << "x" << c.settings.height << ", "
+    << c.settings.lighting << "; target " << target_text(c.target) << "\n";
+  o << "reference: " << r.reference << "\n";
+  o << "searched: ";
+  if (c.shape) o << "every level " << r.levels_lo << ".." << r.levels_hi;
+  else {
+    o << "LOD ladder of " << r.ladder_triangles.size() << " levels (";
+    for (std::size_t i = 0; i < r.ladder_triangles.size(); ++i) o << (i ? ", " : "") << r.ladder_triangles[i];
+    o << " triangles)";
+  }
+  if (!r.area_samples_searched.empty()) o << "; area-light samples 1x1.." << r.reference_area_samples << "x" << r.reference_area_samples;
+  if (!r.ssaa_searched.empty()) o << "; super-sampling 1.." << r.ssaa_searched.back();
+  o << "\n\n";
+  for (const BudgetModeResult& m : r.modes) {
+    o << shading_title(m.mode) << " (" << m.renders << " renders): ";
+    if (!m.chosen) {
+      o << m.verdict << "\n";
+      continue;
+    }
+    const BudgetPoint& p = *m.chosen;
+    o << point_text(c, p) << ", " << metric_title(c.target) << " " << fmt("%.4g", p.error) << " (union RMSE " << fmt("%.4g", p.on_union.rmse)
+      << ", common RMSE " << fmt("%.4g", p.on_common.rmse) << "), " << fmt("%.3g", p.ms_median) << " ms median of " << p.frames << "\n";
+    if (m.next_smaller)
+      o << "    next smaller: " << point_text(c, *m.next_smaller) << ", " << metric_title(c.target) << " " << fmt("%.4g", m.next_smaller->error)
+        << (m.next_smaller->meets ? " (meets it too: not minimal)" : " (fails)") << "\n";
+    else o << "    next smaller: none (the smallest geometry searched already meets the target)\n";
+    if (m.fewer_samples)
+      o << "    fewer samples: " << point_text(c, *m.fewer_samples) << ", " << fmt("%.4g", m.fewer_samples->error)
+        << (m.fewer_samples->meets ? " (meets it, but needs more time or geometry elsewhere)" : " (fails)") << "\n";
+    if (m.lower_ssaa)
+      o << "    lower SSAA: " << point_text(c, *m.lower_ssaa) << ", " << fmt("%.4g", m.lower_ssaa->error)
+        << (m.lower_ssaa->meets ? " (meets it)" : " (fails)") << "\n";
+  }
+  o << "\n";
+  if (r.recommended < 0) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const BudgetModeResult& m : r.modes) best = std::min(best, m.best_error);
+    o << "no configuration meets the target; best " << metric_title(c.target) << " " << fmt("%.4g", best) << "\n";
+    return o.str();
+  }
+  const BudgetModeResult& w = r.modes[std::size_t(r.recommended)];
+  o << "recommended: " << shading_title(w.mode) << ", " << point_text(c, *w.chosen) << ", " << fmt("%.3g", w.chosen->ms_median)
+    << " ms (timed under whatever load the machine has)\n";
+  for (const BudgetModeResult& m : r.modes)
+    if (&m != &w) o << "  " << shading_title(m.mode) << " loses: " << m.verdict << "\n";
+  o << "limited by " << r.limited_by << "\n";
+  return o.str();
+}
+
+std::string budget_json(const BudgetConfig& c, const BudgetResult& r, const MachineInfo& mi, const std::string& command) {
+  using nlohmann::json;
+  json j;
+  j["tool"] = "shadelab budget";
+  j["command"] = command;
+  j["machine"] = {{"cpu", mi.cpu}, {"cores", mi.cores}, {"threads", mi.threads}, {"build_type", mi.build_type},
+                  {"compiler", mi.compiler}, {"isa", mi.isa}, {"os", mi.os}, {"loadavg_at_start", mi.loadavg}};
+  j["scene"] = {{"subject", c.shape ? shape_to_string(*c.shape) : std::string("model")},
+                {"analytic", bool(c.shape)},
+                {"width", c.settings.width},
+                {"height", c.settings.height},
+                {"lighting", c.settings.lighting},
+                {"lights", c.scene.lights.size()},
+                {"original_triangles", c.shape ? json(nullptr) : json(c.scene.mesh.triangle_count())}};
+  j["reference"] = r.reference;
+  j["target"] = {{"metric", budget_metric_name(c.target.metric)},
+                 {"value", c.target.value},
+                 {"threshold", c.target.metric == BudgetTarget::Metric::over ? json(c.target.threshold) : json(nullptr)},
+                 {"region", budget_region_name(c.target.region)}};
+  j["searched"] = {{"levels", c.shape ? json({r.levels_lo, r.levels_hi}) : json(nullptr)},
+                   {"lod_ladder_triangles", c.shape ? json(nullptr) : json(r.ladder_triangles)},
+                   {"lod_normals", c.shape ? json(nullptr) : json(c.lod.normals == LodNormals::carried ? "carried" : "recomputed")},
+                   {"area_samples", r.area_samples_searched.empty() ? json(nullptr) : json(r.area_samples_searched)},
+                   {"reference_area_samples", r.reference_area_samples > 0 ? json(r.reference_area_samples) : json(nullptr)},
+                   {"ssaa", r.ssaa_searched.empty() ? json(nullptr) : json(r.ssaa_searched)},
+                   {"timing", "wall-clock ms of one frame (render + downsample), median of `frames` after one untimed frame; "
+                              "points measured only for the search have frames = 1"}};
+  if (r.recommended >= 0) {
+    const BudgetPoint& w = *r.modes[std::size_t(r.recommended)].chosen;
+    j["recommended"] = {{"mode", shading_name(w.mode)},
+                        {"triangles", w.triangles},
+                        {"level", c.shape ? json(w.level) : json(nullptr)},
+                        {"lod", c.shape ? json(nullptr) : json(w.lod)},
+                        {"area_samples", w.area_samples > 0 ? json(w.area_samples) : json(nullptr)},
+                        {"ssaa", w.ssaa},
+                        {"error", w.error},
+                        {"ms_median", w.ms_median}};
+    j["limited_by"] = r.limited_by;
+  } else {
+    j["recommended"] = nullptr;
+  }
+  json per = json::array();
+  for (const BudgetModeResult& m : r.modes) {
+    json e = {{"mode", shading_name(m.mode)},
+              {"renders", m.renders},
+              {"best_error", num(m.best_error)},
+              {"verdict", m.verdict},
+              {"next_smaller", short_json(c, m.next_smaller)}};
+    if (m.chosen) {
+      e["chosen"] = {{"triangles", m.chosen->triangles},
+                     {"level", c.shape ? json(m.chosen->level) : json(nullptr)},
+                     {"lod", c.shape ? json(nullptr) : json(m.chosen->lod)},
+                     {"error", m.chosen->error},
+                     {"ms_median", m.chosen->ms_median},
+                     {"area_samples", m.chosen->area_samples > 0 ? json(m.chosen->area_samples) : json(nullptr)},
+                     {"ssaa", m.chosen->ssaa},
+                     {"union", error_json(m.chosen->on_union)},
+                     {"common", error_json(m.chosen->on_common)}};
+    } else {
+      e["chosen"] = nullptr;
+    }
+    // Each searched dimension under its own key: what was chosen and its neighbour below.
+    if (c.shape) e["level"] = {{"chosen", m.chosen ? json(m.chosen->level) : json(nullptr)}, {"next_smaller", short_json(c, m.next_smaller)}};
+    else e["triangles"] = {{"chosen", m.chosen ? json(m.chosen->triangles) : json(nullptr)}, {"next_smaller", short_json(c, m.next_smaller)}};
+    if (!r.area_samples_searched.empty())
+      e["area_samples"] = {{"chosen", m.chosen ? json(m.chosen->area_samples) : json(nullptr)}, {"next_smaller", short_json(c, m.fewer_samples)}};
+    if (!r.ssaa_searched.empty())
+      e["ssaa"] = {{"chosen", m.chosen ? json(m.chosen->ssaa) : json(nullptr)}, {"next_smaller", short_json(c, m.lower_ssaa)}};
+    json cands = json::array(), pts = json::array();
+    for (const BudgetPoint& p : m.candidates) cands.push_back(point_json(c, p));
+    for (const BudgetPoint& p : m.points) pts.push_back(point_json(c, p));
+    e["candidates"] = cands;
+    e["points"] = pts;
+    per.push_back(e);
+  }
+  j["per_mode"] = per;
+  return j.dump(1) + "\n";
+}
+
+Chart budget_chart(const BudgetConfig& c, const BudgetResult& r, bool x_is_time, const MachineInfo& machine) {
+  Chart ch;
+  const std::string subject = c.shape ? shape_to_string(*c.shape) : "model (" + std::to_string(c.scene.mesh.triangle_count()) + " triangles)";
+  ch.title = std::string(x_is_time ? "Error against frame time: " : "Error against triangle count: ") + subject + ", " +
+             std::to_string(c.settings.width) + "x" + std::to_string(c.settings.height);
+  ch.subtitle = metric_title(c.target) + " against " + r.reference + ", " + budget_region_name(c.target.region) + " region; " +
+                (x_is_time ? "time: median frame, " + machine.cpu + " (under load)" : std::string("each mode at its chosen sampling"));
+  ch.x_label = x_is_time ? "frame time, ms (log scale)" : "triangles (log scale)";
+  ch.y_label = metric_title(c.target) + " (log scale)";
+  for (const BudgetModeResult& m : r.modes) {
+    ChartSeries s;
+    s.name = shading_title(m.mode), s.color = mode_color(m.mode), s.marker = mode_marker(m.mode);
+    // The points at the chosen sampling (or the finest searched, when none meets the target).
+    const int n = m.chosen ? m.chosen->area_samples : r.reference_area_samples;
+    const int k = m.chosen ? m.chosen->ssaa : 1;
+    std::vector<BudgetPoint> pts;
+    for (const BudgetPoint& p : m.points)
+      if (p.area_samples == n && p.ssaa == k) pts.push_back(p);
+    std::sort(pts.begin(), pts.end(), [&](const BudgetPoint& a, const BudgetPoint& b) {
+      return x_is_time ? a.ms_median < b.ms_median : a.triangles < b.triangles;
+    });
+    for (const BudgetPoint& p : pts) s.points.push_back(ChartPoint{x_is_time ? p.ms_median : double(p.triangles), p.error, ""});
+    s.line = !x_is_time;
+    ch.series.push_back(s);
+    if (m.chosen) {
+      const bool rec = r.recommended >= 0 && &m == &r.modes[std::size_t(r.recommended)];
+      ch.callouts.push_back(ChartCallout{x_is_time ? m.chosen->ms_median : double(m.chosen->triangles), std::max(m.chosen->error, 1e-12),
+                                         std::string(rec ? "recommended: " : "") + shading_title(m.mode) + " " +
+                                             (x_is_time ? fmt("%.3g ms", m.chosen->ms_median) : count_text(double(m.chosen->triangles))),
+                                         mode_color(m.mode)});
+    }
+  }
+  ch.guides.push_back(ChartGuide{true, c.target.value, "target: " + target_text(c.target)});
+  ch.notes.push_back("Marked: per mode, the least configuration that meets the target (verified: the next smaller fails). "
+                     "A point with error 0 (the reference itself) cannot be drawn on the log axis.");
+  return ch;
+}
+
+}  // namespace shadelab

@@ -1,0 +1,341 @@
+// `shadelab budget` and the levels of detail behind it. Every answer of the
+// search is checked by rendering the chosen configuration again here, with
+// its own error computation (not budget_error), and checking that it meets
+// the target while the next smaller geometry fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <variant>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_shell.h"
+#include "scratch.h"
+#include "shadelab/analytic.h"
+#include "shadelab/budget.h"
+#include "shadelab/convergence.h"
+#include "shadelab/diff.h"
+#include "shadelab/error.h"
+#include "shadelab/generators.h"
+#include "shadelab/lod.h"
+#include "shadelab/obj_loader.h"
+#include "shadelab/scene_file.h"
+
+namespace shadelab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_shell;
+
+// Union-region RMSE of `f` against `ref` (every pixel either covers; the
+// background colour where one is uncovered), computed here from scratch.
+double union_rmse(const Frame& f, const Frame& ref) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < f.color.size(); ++i) {
+    if (!f.coverage[i] && !ref.coverage[i]) continue;
+    const glm::vec3 d = f.color[i] - ref.color[i];
+    sum += double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
+    n += 3;
+  }
+  return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
+// The scene `shadelab budget --shape S --size WxH [--light L]` resolves.
+ResolvedScene shape_scene(const AnalyticShape& shape, int w, int h, const std::vector<Light>& lights = {}) {
+  SceneSpec spec;
+  spec.width = w, spec.height = h;
+  if (!lights.empty()) spec.lights = lights;
+  frame_spec_for_shape(shape, spec);
+  return resolve_scene(spec, RenderSettings{}, Limits{});
+}
+
+void set_samples(Scene& s, int n) {
+  for (Light& l : s.lights)
+    if (auto* a = std::get_if<AreaLight>(&l)) a->samples_u = a->samples_v = n;
+}
+
+// Renders `shape` tessellated at `level` in `mode` (area lights at n x n) and
+// returns its union RMSE against the analytic render (area lights at ref_n).
+double rerender_error(const AnalyticShape& shape, const ResolvedScene& rs, Shading mode, int level, int n = 0, int ref_n = 0) {
+  Scene ref = rs.scene;
+  if (ref_n > 0) set_samples(ref, ref_n);
+  RenderSettings s = rs.settings;
+  s.shading = Shading::phong;
+  Frame truth;
+  render_analytic(shape, ref, s, truth);
+  Scene scene = rs.scene;
+  if (n > 0) set_samples(scene, n);
+  const std::vector<Material> materials = scene.mesh.materials;
+  scene.mesh = tessellate(shape, level);
+  scene.mesh.materials = materials;
+  s.shading = mode;
+  return union_rmse(render(scene, s), truth);
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(testing::read_file(p)); }
+
+TEST(Budget, MonotoneSearchFindsTheLeastLevelOfEachMode) {
+  const AnalyticShape shape = parse_shape("sphere:0,0,0,1");
+  const ResolvedScene rs = shape_scene(shape, 96, 72);
+  BudgetConfig c;
+  c.scene = rs.scene, c.settings = rs.settings, c.shape = shape;
+  c.target.metric = BudgetTarget::Metric::rmse, c.target.value = 0.02;
+  c.max_level = 256, c.frames = 1;
+  const BudgetResult r = run_budget(c);
+  ASSERT_EQ(r.modes.size(), 3u);
+  ASSERT_GE(r.recommended, 0);
+  for (const BudgetModeResult& m : r.modes) {
+    SCOPED_TRACE(shading_name(m.mode));
+    ASSERT_TRUE(m.chosen.has_value());
+    ASSERT_TRUE(m.next_smaller.has_value()) << "level 3 should not already meet RMSE 0.02";
+    EXPECT_EQ(m.next_smaller->level, m.chosen->level - 1);
+    const double chosen = rerender_error(shape, rs, m.mode, m.chosen->level);
+    const double smaller = rerender_error(shape, rs, m.mode, m.chosen->level - 1);
+    EXPECT_LE(chosen, c.target.value);
+    EXPECT_GT(smaller, c.target.value);
+    EXPECT_NEAR(chosen, m.chosen->error, 1e-9);
+    EXPECT_NEAR(smaller, m.next_smaller->error, 1e-9);
+    // Bisection, not a scan: far fewer renders than levels.
+    EXPECT_LT(m.renders, 40);
+  }
+}
+
+TEST(Budget, CommonRegionNeedsNoMoreTrianglesThanUnion) {
+  const AnalyticShape shape = parse_shape("torus:0,0,0,1,0.35");
+  const ResolvedScene rs = shape_scene(shape, 96, 72);
+  BudgetConfig c;
+  c.scene = rs.scene, c.settings = rs.settings, c.shape = shape;
+  c.modes = {Shading::phong};
+  c.target.value = 0.02, c.max_level = 256, c.frames = 1;
+  const BudgetResult u = run_budget(c);
+  c.target.region = BudgetTarget::Region::common;
+  const BudgetResult cm = run_budget(c);
+  ASSERT_TRUE(u.modes[0].chosen && cm.modes[0].chosen);
+  EXPECT_LE(cm.modes[0].chosen->level, u.modes[0].chosen->level);
+  EXPECT_LE(cm.modes[0].chosen->on_common.rmse, 0.02);
+}
+
+class BudgetCli : public testing::ScratchDirTest {
+ protected:
+  fs::path p(const std::string& name) const { return dir / name; }
+};
+
+TEST_F(BudgetCli, ChosenLevelMeetsTheTargetAndTheNextSmallerFailsWhenRenderedAgain) {
+  const auto run = run_shell("budget --shape torus:0,0,0,1,0.35 --size 96x72 --target-rmse 0.03 --max-level 200 --frames 1 -q --json " +
+                             p("b.json").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_EQ(j["target"]["metric"], "rmse");
+  EXPECT_EQ(j["target"]["region"], "union");
+  ASSERT_FALSE(j["recommended"].is_null());
+  EXPECT_TRUE(j.contains("machine"));
+  const AnalyticShape shape = parse_shape("torus:0,0,0,1,0.35");
+  const ResolvedScene rs = shape_scene(shape, 96, 72);
+  for (const auto& m : j["per_mode"]) {
+    SCOPED_TRACE(m["mode"].get<std::string>());
+    ASSERT_FALSE(m["chosen"].is_null());
+    Shading mode;
+    ASSERT_TRUE(parse_shading(m["mode"].get<std::string>(), mode));
+    const int level = m["chosen"]["level"];
+    EXPECT_LE(rerender_error(shape, rs, mode, level), 0.03);
+    EXPECT_EQ(m["chosen"]["triangles"].get<std::size_t>(), tessellate(shape, level).triangle_count());
+    ASSERT_FALSE(m["next_smaller"].is_null());
+    EXPECT_EQ(m["next_smaller"]["level"].get<int>(), level - 1);
+    EXPECT_GT(rerender_error(shape, rs, mode, level - 1), 0.03);
+    EXPECT_GT(m["renders"].get<int>(), 0);
+    EXPECT_TRUE(m.contains("level"));
+  }
+}
+
+TEST_F(BudgetCli, ATargetNothingMeetsExitsOneWithTheBestError) {
+  const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-rmse 1e-6 --max-level 24 --frames 1 -q --json " +
+                             p("b.json").string());
+  EXPECT_EQ(run.code, 1) << run.out;
+  EXPECT_NE(run.out.find("no configuration meets the target; best RMSE"), std::string::npos) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_TRUE(j["recommended"].is_null());
+  for (const auto& m : j["per_mode"]) {
+    EXPECT_TRUE(m["chosen"].is_null());
+    EXPECT_GT(m["best_error"].get<double>(), 1e-6);
+  }
+}
+
+TEST_F(BudgetCli, WriteMeshRoundTripsAndRendersAsReported) {
+  const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-rmse 0.02 --modes gouraud --max-level 200 --frames 1 -q "
+                             "--json " + p("b.json").string() + " --write-mesh " + p("m.obj").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  const ObjLoadResult loaded = load_obj(p("m.obj").string());
+  EXPECT_TRUE(loaded.normals_from_file);
+  EXPECT_EQ(loaded.mesh.triangle_count(), j["recommended"]["triangles"].get<std::size_t>());
+  const AnalyticShape shape = parse_shape("sphere:0,0,0,1");
+  ResolvedScene rs = shape_scene(shape, 96, 72);
+  RenderSettings s = rs.settings;
+  Frame truth;
+  render_analytic(shape, rs.scene, s, truth);
+  Scene scene = rs.scene;
+  const std::vector<Material> materials = scene.mesh.materials;
+  scene.mesh = loaded.mesh;
+  scene.mesh.materials = materials;
+  s.shading = Shading::gouraud;
+  EXPECT_NEAR(union_rmse(render(scene, s), truth), j["recommended"]["error"].get<double>(), 1e-5);
+}
+
+TEST_F(BudgetCli, AreaLightSamplesAreSearchedAgainstAHighSampleReference) {
+  const std::string light = "area:2,3,4:1,0,-0.6:0,1,0:1,1,1";
+  const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-rmse 0.03 --modes phong --max-level 128 "
+                             "--reference-samples 6 --frames 1 -q --light " + light + " --json " + p("b.json").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_EQ(j["searched"]["reference_area_samples"], 6);
+  EXPECT_EQ(j["searched"]["area_samples"].size(), 6u);
+  const auto& m = j["per_mode"][0];
+  ASSERT_FALSE(m["chosen"].is_null());
+  const int level = m["chosen"]["level"], n = m["chosen"]["area_samples"];
+  EXPECT_GE(n, 1);
+  EXPECT_LE(n, 6);
+  ASSERT_TRUE(m.contains("area_samples"));
+  const AnalyticShape shape = parse_shape("sphere:0,0,0,1");
+  const ResolvedScene rs = shape_scene(shape, 96, 72, {parse_light(light)});
+  EXPECT_LE(rerender_error(shape, rs, Shading::phong, level, n, 6), 0.03);
+  EXPECT_GT(rerender_error(shape, rs, Shading::phong, level - 1, n, 6), 0.03);
+  // Fewer samples at the chosen level: its reported error is what a render gives.
+  if (n > 1) {
+    const auto& fewer = m["area_samples"]["next_smaller"];
+    ASSERT_FALSE(fewer.is_null());
+    EXPECT_NEAR(rerender_error(shape, rs, Shading::phong, level, n - 1, 6), fewer["error"].get<double>(), 1e-9);
+  }
+  // One sample per light is a coarser image than the reference's 6 x 6.
+  EXPECT_GT(rerender_error(shape, rs, Shading::phong, 128, 1, 6), rerender_error(shape, rs, Shading::phong, 128, 6, 6));
+}
+
+TEST_F(BudgetCli, ObjModelSearchesALevelOfDetailLadder) {
+  const fs::path model = p("ball.obj");
+  write_obj(model.string(), make_uv_sphere(glm::vec3(0), 1, 48, 24), "test sphere");
+  const auto run = run_shell("budget " + model.string() + " --size 96x72 --target-rmse 0.05 --steps 6 --frames 1 -q --json " +
+                             p("b.json").string() + " --write-mesh " + p("m.obj").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  const auto& ladder = j["searched"]["lod_ladder_triangles"];
+  ASSERT_GE(ladder.size(), 3u);
+  EXPECT_EQ(ladder[0].get<std::size_t>(), make_uv_sphere(glm::vec3(0), 1, 48, 24).triangle_count());
+  for (const auto& m : j["per_mode"]) {
+    if (m["chosen"].is_null()) continue;
+    EXPECT_LE(m["chosen"]["error"].get<double>(), 0.05);
+    if (!m["next_smaller"].is_null()) {
+      EXPECT_GT(m["next_smaller"]["error"].get<double>(), 0.05);
+      EXPECT_LT(m["next_smaller"]["triangles"].get<std::size_t>(), m["chosen"]["triangles"].get<std::size_t>());
+    }
+  }
+  EXPECT_EQ(load_obj(p("m.obj").string()).mesh.triangle_count(), j["recommended"]["triangles"].get<std::size_t>());
+}
+
+TEST_F(BudgetCli, BadTargetsAndModelsThatCannotShrinkAreUsageErrors) {
+  const std::string base = "budget --shape sphere:0,0,0,1 --size 32x24 --max-level 8 --frames 1 -q ";
+  for (const std::string& bad : {"--target-rmse 0", "--target-rmse -0.01", "--target-max 0", "--target-over 1/255:0", "--target-over 0:1",
+                                 "--target-over 1/255", "--target-rmse 0.01 --target-max 0.1", "", "--target-rmse 0.01 --region both",
+                                 "--target-rmse nan"}) {
+    const auto run = run_shell(base + bad);
+    EXPECT_EQ(run.code, 2) << bad << "\n" << run.out;
+  }
+  const fs::path tiny = p("tri.obj");
+  std::ofstream(tiny) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const auto run = run_shell("budget " + tiny.string() + " --size 32x24 --target-rmse 0.01 -q");
+  EXPECT_EQ(run.code, 2) << run.out;
+  EXPECT_NE(run.out.find("cannot get smaller"), std::string::npos) << run.out;
+  const auto gen = run_shell("gen lod " + tiny.string() + " --triangles 1 -o " + p("out.obj").string());
+  EXPECT_EQ(gen.code, 2) << gen.out;
+}
+
+// ---------------------------------------------------------------------------
+// Levels of detail
+
+void expect_valid_level(const Mesh& m) {
+  ASSERT_EQ(m.normals.size(), m.positions.size());
+  for (const glm::vec3& n : m.normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f);
+  for (const glm::uvec3& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ASSERT_LT(t[k], m.positions.size());
+}
+
+TEST(Lod, LadderLevelsAreWithinTheirBudgetsAndStrictlyDecreasing) {
+  const Mesh sphere = make_uv_sphere(glm::vec3(0), 1, 96, 48);
+  for (LodNormals normals : {LodNormals::carried, LodNormals::recomputed}) {
+    LodOptions o;
+    o.normals = normals;
+    const std::vector<LodLevel> ladder = lod_ladder(sphere, 16, o);
+    ASSERT_GE(ladder.size(), 12u);
+    EXPECT_EQ(ladder[0].mesh.triangle_count(), sphere.triangle_count());
+    for (std::size_t i = 1; i < ladder.size(); ++i) {
+      SCOPED_TRACE(i);
+      EXPECT_LE(ladder[i].mesh.triangle_count(), ladder[i].budget);
+      EXPECT_LT(ladder[i].mesh.triangle_count(), ladder[i - 1].mesh.triangle_count());
+      expect_valid_level(ladder[i].mesh);
+    }
+  }
+}
+
+TEST(Lod, BudgetsAreGeometricAndStrictlyDecreasing) {
+  const std::vector<std::size_t> b = lod_budgets(100000, 16);
+  ASSERT_EQ(b.size(), 16u);
+  EXPECT_LT(b.front(), 100000u);
+  EXPECT_EQ(b.back(), 100000u / 256);
+  for (std::size_t i = 1; i < b.size(); ++i) EXPECT_LT(b[i], b[i - 1]);
+  EXPECT_TRUE(lod_budgets(20, 16).empty());  // already at the floor of 32
+}
+
+TEST(Lod, WeldingBySplitSeamsStillSimplifies) {
+  // The cube has a split vertex at every corner (one normal per face): welded
+  // by position, the flat faces collapse; unwelded, no edge could.
+  const Mesh cube = make_cube(glm::vec3(0), 2, 8);
+  const LodLevel l = simplify_mesh(cube, 100);
+  EXPECT_LE(l.mesh.triangle_count(), 100u);
+  EXPECT_GE(l.mesh.triangle_count(), 12u);
+  expect_valid_level(l.mesh);
+  // Carried normals keep the hard edges: every normal is a face axis.
+  for (const glm::vec3& n : l.mesh.normals) EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0f, 1e-5f);
+}
+
+TEST(Lod, EveryRealModelSimplifies) {
+  const fs::path root(SHADELAB_SHARED_MODELS);
+  if (!fs::is_directory(root)) GTEST_SKIP() << "SKIPPED: " << root << " not found; real models not tested";
+  int tested = 0;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.path().extension() != ".obj") continue;
+    SCOPED_TRACE(e.path().string());
+    const Mesh mesh = load_obj(e.path().string()).mesh;
+    const std::size_t n = mesh.triangle_count();
+    const std::size_t budget = std::max<std::size_t>(n / 4, 1);
+    const LodLevel l = simplify_mesh(mesh, budget);
+    expect_valid_level(l.mesh);
+    EXPECT_EQ(l.mesh.materials.size(), mesh.materials.size());
+    if (n >= 64) EXPECT_LT(l.mesh.triangle_count(), n) << "a model of " << n << " triangles did not get smaller";
+    if (l.mesh.triangle_count() > budget) std::printf("[ note ] %s: %zu -> %zu (budget %zu)\n", e.path().filename().c_str(), n,
+                                                      l.mesh.triangle_count(), budget);
+    ++tested;
+  }
+  EXPECT_GT(tested, 0);
+}
+
+TEST_F(BudgetCli, GenLodWritesOneLevel) {
+  const fs::path model = p("ball.obj");
+  write_obj(model.string(), make_uv_sphere(glm::vec3(0), 1, 64, 32), "test sphere");
+  const auto run = run_shell("gen lod " + model.string() + " --triangles 500 -o " + p("lod.obj").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const Mesh m = load_obj(p("lod.obj").string()).mesh;
+  EXPECT_LE(m.triangle_count(), 500u);
+  EXPECT_GT(m.triangle_count(), 250u);
+  const auto ratio = run_shell("gen lod " + model.string() + " --ratio 0.1 --normals recomputed -o " + p("lod2.obj").string());
+  ASSERT_EQ(ratio.code, 0) << ratio.out;
+  EXPECT_LE(load_obj(p("lod2.obj").string()).mesh.triangle_count(), make_uv_sphere(glm::vec3(0), 1, 64, 32).triangle_count() / 10);
+  EXPECT_EQ(run_shell("gen lod " + model.string() + " --ratio 1.5 -o " + p("x.obj").string()).code, 2);
+  EXPECT_EQ(run_shell("gen lod " + model.string() + " -o " + p("x.obj").string()).code, 2);
+}
+
+}  // namespace
+}  // namespace shadelab

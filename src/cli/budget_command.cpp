@@ -3,6 +3,7 @@
 // scene as `render` does, and writes the summary, JSON, charts and mesh.
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -13,7 +14,6 @@
 
 #include "cli/cli_common.h"
 #include "cli/scene_flags.h"
-#include "core/strict_parse.h"
 #include "shadelab/budget.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
@@ -32,12 +32,23 @@ struct Args {
   bool quiet = false;
 };
 
+// A plain decimal number, in double (a target of 0.01 stays 0.01 in the JSON);
+// as strict as parse_float_strict: no locale, no nan/inf, nothing after it.
+double parse_double_strict(const std::string& text, const std::string& flag) {
+  double v = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
+    throw UsageError(flag + ": '" + text + "' is not a number");
+  return v;
+}
+
 // "0.004" or "1/255".
 double number_or_fraction(const std::string& text, const std::string& flag) {
   const auto slash = text.find('/');
-  if (slash == std::string::npos) return parse_float_strict(text, flag);
-  const double num = parse_float_strict(text.substr(0, slash), flag);
-  const double den = parse_float_strict(text.substr(slash + 1), flag);
+  if (slash == std::string::npos) return parse_double_strict(text, flag);
+  const double num = parse_double_strict(text.substr(0, slash), flag);
+  const double den = parse_double_strict(text.substr(slash + 1), flag);
   if (!(den > 0)) throw UsageError(flag + ": the denominator of '" + text + "' must be > 0");
   return num / den;
 }

@@ -416,7 +416,10 @@ BudgetResult run_budget(const BudgetConfig& c, const BudgetProgressFn& progress)
   if (r.recommended >= 0) {
     const BudgetPoint& w = *r.modes[std::size_t(r.recommended)].chosen;
     const double u = metric_of(c.target, w.on_union), cm = metric_of(c.target, w.on_common);
-    r.limited_by = u > 2 * cm ? "the silhouette: the union-region error (" + fmt("%.4g", u) + ") is more than twice the common-region error (" +
+    if (c.target.region == BudgetTarget::Region::common)
+      r.limited_by = "the shading: the common region leaves the silhouette out (over the union region this configuration has " +
+                     metric_title(c.target) + " " + fmt("%.4g", u) + ")";
+    else r.limited_by = u > 2 * cm ? "the silhouette: the union-region error (" + fmt("%.4g", u) + ") is more than twice the common-region error (" +
                                     fmt("%.4g", cm) + "); no shading mode fixes a polygonal outline, only more triangles do"
                               : "the shading: the union-region error (" + fmt("%.4g", u) + ") is close to the common-region error (" +
                                     fmt("%.4g", cm) + "), so the outline is not what costs triangles";

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -213,6 +215,79 @@ TEST_F(BudgetCli, AreaLightSamplesAreSearchedAgainstAHighSampleReference) {
   }
   // One sample per light is a coarser image than the reference's 6 x 6.
   EXPECT_GT(rerender_error(shape, rs, Shading::phong, 128, 1, 6), rerender_error(shape, rs, Shading::phong, 128, 6, 6));
+}
+
+// A frame box-filtered k x k, covered where any sub-sample is (written here, not budget.cpp's).
+Frame downsample(const Frame& f, int k) {
+  Frame out;
+  out.resize(f.width / k, f.height / k);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      glm::vec3 sum(0.0f);
+      std::uint8_t cov = 0;
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+          sum += f.color[f.index(x * k + i, y * k + j)];
+          cov |= f.coverage[f.index(x * k + i, y * k + j)];
+        }
+      out.color[out.index(x, y)] = sum / float(k * k);
+      out.coverage[out.index(x, y)] = cov;
+    }
+  return out;
+}
+
+TEST_F(BudgetCli, SuperSamplingIsSearchedAgainstASuperSampledReference) {
+  const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 64x48 --target-rmse 0.015 --modes phong --max-level 128 --max-ssaa 2 "
+                             "--frames 1 -q --json " + p("b.json").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_EQ(j["searched"]["ssaa"].size(), 2u);
+  const auto& m = j["per_mode"][0];
+  ASSERT_TRUE(m.contains("ssaa"));
+  const int level = m["chosen"]["level"], k = m["chosen"]["ssaa"];
+  const AnalyticShape shape = parse_shape("sphere:0,0,0,1");
+  const ResolvedScene rs = shape_scene(shape, 64, 48);
+  auto error_at = [&](int lv, int factor) {
+    RenderSettings s = rs.settings;
+    s.width *= 2, s.height *= 2, s.shading = Shading::phong;
+    Frame truth;
+    render_analytic(shape, rs.scene, s, truth);
+    Scene scene = rs.scene;
+    const std::vector<Material> materials = scene.mesh.materials;
+    scene.mesh = tessellate(shape, lv);
+    scene.mesh.materials = materials;
+    s.width = rs.settings.width * factor, s.height = rs.settings.height * factor;
+    return union_rmse(downsample(render(scene, s), factor), downsample(truth, 2));
+  };
+  EXPECT_LE(error_at(level, k), 0.015);
+  EXPECT_GT(error_at(level - 1, k), 0.015);
+  EXPECT_NEAR(error_at(level, k), m["chosen"]["error"].get<double>(), 1e-6);
+}
+
+TEST_F(BudgetCli, EveryRealModelGetsABudget) {
+  const fs::path root(SHADELAB_SHARED_MODELS);
+  if (!fs::is_directory(root)) GTEST_SKIP() << "SKIPPED: " << root << " not found; real models not tested";
+  int tested = 0;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.path().extension() != ".obj") continue;
+    // The two largest files (armadillo, sports car: ~4 s each) are simplified
+    // by Lod.EveryRealModelSimplifies; here the whole command runs on the rest.
+    if (fs::file_size(e.path()) > 8u << 20) {
+      std::printf("[ note ] %s: over 8 MiB, left to Lod.EveryRealModelSimplifies\n", e.path().filename().c_str());
+      continue;
+    }
+    SCOPED_TRACE(e.path().string());
+    const auto run = run_shell("budget '" + e.path().string() + "' --steps 2 --size 48x36 --modes gouraud,phong --frames 1 --target-rmse 0.05 -q "
+                               "--json " + p("b.json").string());
+    ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+    const nlohmann::json j = read_json(p("b.json"));
+    EXPECT_GE(j["searched"]["lod_ladder_triangles"].size(), 2u);
+    // Phong at the original mesh is the reference itself: it always meets the target.
+    ASSERT_EQ(run.code, 0) << run.out;
+    EXPECT_FALSE(j["per_mode"][1]["chosen"].is_null());
+    ++tested;
+  }
+  EXPECT_GT(tested, 0);
 }
 
 TEST_F(BudgetCli, ObjModelSearchesALevelOfDetailLadder) {

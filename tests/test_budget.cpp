@@ -155,6 +155,25 @@ TEST_F(BudgetCli, ChosenLevelMeetsTheTargetAndTheNextSmallerFailsWhenRenderedAga
   }
 }
 
+TEST_F(BudgetCli, ThePlaneIsSearchedFromOneSubdivision) {
+  const auto run = run_shell("budget --shape plane:0,0,0,2 --size 64x48 --target-rmse 0.01 --max-level 64 --frames 1 -q --json " +
+                             p("b.json").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_EQ(j["searched"]["levels"][0], 1);
+  const AnalyticShape shape = parse_shape("plane:0,0,0,2");
+  const ResolvedScene rs = shape_scene(shape, 64, 48);
+  for (const auto& m : j["per_mode"]) {
+    if (m["chosen"].is_null()) continue;
+    Shading mode;
+    ASSERT_TRUE(parse_shading(m["mode"].get<std::string>(), mode));
+    const int level = m["chosen"]["level"];
+    EXPECT_LE(rerender_error(shape, rs, mode, level), 0.01);
+    if (level > 1) EXPECT_GT(rerender_error(shape, rs, mode, level - 1), 0.01);
+    else EXPECT_TRUE(m["next_smaller"].is_null());
+  }
+}
+
 TEST_F(BudgetCli, ATargetNothingMeetsExitsOneWithTheBestError) {
   const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-rmse 1e-6 --max-level 24 --frames 1 -q --json " +
                              p("b.json").string());

@@ -28,7 +28,7 @@ struct Args {
   std::string target_rmse, target_max, target_over;
   std::string json, chart, write_mesh, out, lod_normals = "carried";
   SceneFlags scene;
-  int steps = 16, min_level = 3, max_level = 1024, reference_samples = 16, max_ssaa = 1, frames = 5, threads = 0;
+  int steps = 16, min_level = 0, max_level = 1024, reference_samples = 16, max_ssaa = 1, frames = 5, threads = 0;
   bool quiet = false;
 };
 
@@ -124,7 +124,7 @@ int run(const Args& a) {
   } else if (!spec.model) {
     throw UsageError("budget: give a MODEL.obj or --shape sphere:...|torus:...|plane:...");
   }
-  if (c.shape && c.shape->kind == AnalyticShape::Kind::plane && a.min_level == 3) c.min_level = 1;
+  if (a.min_level == 0 && c.shape) c.min_level = c.shape->kind == AnalyticShape::Kind::plane ? 1 : 3;  // not given
   RenderSettings base;
   base.threads = a.threads;
   ResolvedScene rs = resolve_scene(spec, base, Limits{});

@@ -291,9 +291,12 @@ void check_config(const BudgetConfig& c) {
   if (c.modes.empty()) throw UsageError("budget: no modes to search");
   for (Shading m : c.modes)
     if (m == Shading::mask) throw UsageError("budget: mask mode has no shading to budget");
-  if (c.shape && (c.min_level < 3 || c.max_level < c.min_level || c.max_level > 4096))
-    throw UsageError("budget: levels must satisfy 3 <= min <= max <= 4096");
-  if (c.shape && c.shape->kind == AnalyticShape::Kind::plane && c.min_level < 1) throw UsageError("budget: plane levels start at 1");
+  if (c.shape) {
+    const int lowest = c.shape->kind == AnalyticShape::Kind::plane ? 1 : 3;  // plane: subdivisions; sphere, torus: segments
+    if (c.min_level < lowest || c.max_level < c.min_level || c.max_level > 4096)
+      throw UsageError("budget: levels must satisfy " + std::to_string(lowest) + " <= --min-level <= --max-level <= 4096, got " +
+                       std::to_string(c.min_level) + ".." + std::to_string(c.max_level));
+  }
   if (!c.shape && (c.steps < 2 || c.steps > 256)) throw UsageError("budget: --steps must be in [2, 256]");
   if (c.reference_area_samples < 1 || c.reference_area_samples > 64)
     throw UsageError("budget: --reference-samples must be in [1, 64]");

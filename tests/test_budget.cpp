@@ -174,6 +174,44 @@ TEST_F(BudgetCli, ThePlaneIsSearchedFromOneSubdivision) {
   }
 }
 
+// Percent of the union region's pixels whose largest channel error exceeds t.
+double union_over_percent(const Frame& f, const Frame& ref, double t) {
+  std::size_t n = 0, over = 0;
+  for (std::size_t i = 0; i < f.color.size(); ++i) {
+    if (!f.coverage[i] && !ref.coverage[i]) continue;
+    ++n;
+    const glm::vec3 d = glm::abs(f.color[i] - ref.color[i]);
+    over += std::max({d.x, d.y, d.z}) > t;
+  }
+  return n ? 100.0 * double(over) / double(n) : 0.0;
+}
+
+TEST_F(BudgetCli, TargetOverCountsPixelsAboveTheThreshold) {
+  const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-over 0.02:4 --modes gouraud --max-level 200 --frames 1 -q "
+                             "--json " + p("b.json").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json j = read_json(p("b.json"));
+  EXPECT_EQ(j["target"]["metric"], "over");
+  EXPECT_DOUBLE_EQ(j["target"]["threshold"].get<double>(), 0.02);
+  const int level = j["per_mode"][0]["chosen"]["level"];
+  const AnalyticShape shape = parse_shape("sphere:0,0,0,1");
+  const ResolvedScene rs = shape_scene(shape, 96, 72);
+  auto percent_at = [&](int lv) {
+    RenderSettings s = rs.settings;
+    Frame truth;
+    render_analytic(shape, rs.scene, s, truth);
+    Scene scene = rs.scene;
+    const std::vector<Material> materials = scene.mesh.materials;
+    scene.mesh = tessellate(shape, lv);
+    scene.mesh.materials = materials;
+    s.shading = Shading::gouraud;
+    return union_over_percent(render(scene, s), truth, 0.02);
+  };
+  EXPECT_LE(percent_at(level), 4.0);
+  EXPECT_GT(percent_at(level - 1), 4.0);
+  EXPECT_NEAR(percent_at(level), j["per_mode"][0]["chosen"]["error"].get<double>(), 1e-9);
+}
+
 TEST_F(BudgetCli, ATargetNothingMeetsExitsOneWithTheBestError) {
   const auto run = run_shell("budget --shape sphere:0,0,0,1 --size 96x72 --target-rmse 1e-6 --max-level 24 --frames 1 -q --json " +
                              p("b.json").string());

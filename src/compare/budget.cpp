@@ -641,7 +641,7 @@ Chart budget_chart(const BudgetConfig& c, const BudgetResult& r, bool x_is_time,
                                          mode_color(m.mode)});
     }
   }
-  ch.guides.push_back(ChartGuide{true, c.target.value, "target: " + target_text(c.target)});
+  ch.guides.push_back(ChartGuide{true, c.target.value, "target " + fmt("%.4g", c.target.value)});
   ch.notes.push_back("Marked: per mode, the least configuration that meets the target (verified: the next smaller fails). "
                      "A point with error 0 (the reference itself) cannot be drawn on the log axis.");
   return ch;

@@ -26,6 +26,7 @@ add_library(shadelab_core
   compare/svg_chart.cpp
   compare/contact_sheet.cpp
   compare/budget.cpp
+  compare/budget_report.cpp
   study/studies.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)

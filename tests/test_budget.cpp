@@ -370,12 +370,15 @@ TEST_F(BudgetCli, ObjModelSearchesALevelOfDetailLadder) {
 
 TEST_F(BudgetCli, BadTargetsAndModelsThatCannotShrinkAreUsageErrors) {
   const std::string base = "budget --shape sphere:0,0,0,1 --size 32x24 --max-level 8 --frames 1 -q ";
-  for (const std::string& bad : {"--target-rmse 0", "--target-rmse -0.01", "--target-max 0", "--target-over 1/255:0", "--target-over 0:1",
+  for (const char* bad : {"--target-rmse 0", "--target-rmse -0.01", "--target-max 0", "--target-over 1/255:0", "--target-over 0:1",
                                  "--target-over 1/255", "--target-rmse 0.01 --target-max 0.1", "", "--target-rmse 0.01 --region both",
                                  "--target-rmse nan"}) {
-    const auto run = run_shell(base + bad);
+    const auto run = run_shell(base + std::string(bad));
     EXPECT_EQ(run.code, 2) << bad << "\n" << run.out;
   }
+  // An output folder that does not exist fails before the search (exit 4).
+  EXPECT_EQ(run_shell(base + "--target-rmse 0.01 --write-mesh " + p("no/such/m.obj").string()).code, 4);
+  EXPECT_EQ(run_shell(base + "--target-rmse 0.01 --json " + p("no/such/b.json").string()).code, 4);
   const fs::path tiny = p("tri.obj");
   std::ofstream(tiny) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   const auto run = run_shell("budget " + tiny.string() + " --size 32x24 --target-rmse 0.01 -q");
@@ -446,7 +449,9 @@ TEST(Lod, EveryRealModelSimplifies) {
     const LodLevel l = simplify_mesh(mesh, budget);
     expect_valid_level(l.mesh);
     EXPECT_EQ(l.mesh.materials.size(), mesh.materials.size());
-    if (n >= 64) EXPECT_LT(l.mesh.triangle_count(), n) << "a model of " << n << " triangles did not get smaller";
+    if (n >= 64) {
+      EXPECT_LT(l.mesh.triangle_count(), n) << "a model of " << n << " triangles did not get smaller";
+    }
     if (l.mesh.triangle_count() > budget) std::printf("[ note ] %s: %zu -> %zu (budget %zu)\n", e.path().filename().c_str(), n,
                                                       l.mesh.triangle_count(), budget);
     ++tested;

@@ -83,6 +83,18 @@ void check_extension(const std::string& path, const char* flag, const std::vecto
   throw UsageError(std::string(flag) + ": the file must end in " + list + ", got '" + path + "'");
 }
 
+// Outputs are checked before the search, so a typo fails in milliseconds
+// rather than after a minute of renders.
+void check_folder(const std::string& path, const char* flag) {
+  if (path.empty()) return;
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::is_directory(dir, ec))
+    throw OutputError(path + ": the folder '" + dir.string() + "' does not exist (" + flag + ")");
+  if (std::filesystem::is_directory(path, ec)) throw OutputError(path + ": is a directory (" + flag + ")");
+}
+
 // F.svg -> F_time.svg: the second chart (error against time) beside the first.
 std::string time_chart_path(const std::string& chart) {
   const std::filesystem::path p(chart);
@@ -95,6 +107,9 @@ int run(const Args& a) {
   check_extension(a.chart, "--chart", {".svg", ".png"});
   check_extension(a.write_mesh, "--write-mesh", {".obj"});
   check_extension(a.json, "--json", {".json"});
+  check_folder(a.chart, "--chart");
+  check_folder(a.write_mesh, "--write-mesh");
+  check_folder(a.json, "--json");
   if (!a.write_mesh.empty() && !a.model.empty()) {
     std::error_code ec;
     if (std::filesystem::exists(a.write_mesh, ec) && std::filesystem::equivalent(a.write_mesh, a.model, ec))

@@ -400,7 +400,7 @@ void expect_valid_level(const Mesh& m) {
 
 TEST(Lod, LadderLevelsAreWithinTheirBudgetsAndStrictlyDecreasing) {
   const Mesh sphere = make_uv_sphere(glm::vec3(0), 1, 96, 48);
-  for (LodNormals normals : {LodNormals::carried, LodNormals::recomputed}) {
+  for (LodNormals normals : {LodNormals::carried, LodNormals::recomputed, LodNormals::creased}) {
     LodOptions o;
     o.normals = normals;
     const std::vector<LodLevel> ladder = lod_ladder(sphere, 16, o);
@@ -432,8 +432,20 @@ TEST(Lod, WeldingBySplitSeamsStillSimplifies) {
   EXPECT_LE(l.mesh.triangle_count(), 100u);
   EXPECT_GE(l.mesh.triangle_count(), 12u);
   expect_valid_level(l.mesh);
-  // Carried normals keep the hard edges: every normal is a face axis.
+  // Carried and creased normals keep the hard edges: every normal is a face
+  // axis. Recomputed smooth normals round the corners off.
   for (const glm::vec3& n : l.mesh.normals) EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0f, 1e-5f);
+  LodOptions creased;
+  creased.normals = LodNormals::creased;
+  const LodLevel c = simplify_mesh(cube, 100, creased);
+  expect_valid_level(c.mesh);
+  for (const glm::vec3& n : c.mesh.normals) EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0f, 1e-5f);
+  LodOptions smooth;
+  smooth.normals = LodNormals::recomputed;
+  const LodLevel r = simplify_mesh(cube, 100, smooth);
+  int rounded = 0;
+  for (const glm::vec3& n : r.mesh.normals) rounded += std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}) < 0.99f;
+  EXPECT_GT(rounded, 0);
 }
 
 TEST(Lod, EveryRealModelSimplifies) {

@@ -18,7 +18,11 @@ namespace shadelab {
 //   recomputed: area-weighted smooth normals of the simplified mesh
 //               (compute_smooth_normals), as the loader does for a file
 //               without normals and no crease angle.
-enum class LodNormals { carried, recomputed };
+//   creased:    area-weighted normals of the simplified mesh that do not
+//               smooth across edges sharper than `crease_angle_deg`: each
+//               corner sums only the faces around its vertex within that
+//               angle of its own face (a vertex splits where they differ).
+enum class LodNormals { carried, recomputed, creased };
 
 struct LodOptions {
   LodNormals normals = LodNormals::carried;
@@ -26,6 +30,7 @@ struct LodOptions {
   // is (meshopt_SimplifyLockBorder). When a budget cannot be met that way the
   // border is unlocked, and then the sloppy simplifier is tried.
   bool lock_border = true;
+  float crease_angle_deg = 60.0f;  // creased normals only
 };
 
 struct LodLevel {

@@ -121,9 +121,10 @@ int run(const Args& a) {
   c.modes = parse_modes(a.modes, "--modes");
   c.steps = a.steps, c.min_level = a.min_level, c.max_level = a.max_level;
   c.reference_area_samples = a.reference_samples, c.max_ssaa = a.max_ssaa, c.frames = a.frames;
-  if (a.lod_normals != "carried" && a.lod_normals != "recomputed")
-    throw UsageError("--lod-normals must be 'carried' or 'recomputed', got '" + a.lod_normals + "'");
-  c.lod.normals = a.lod_normals == "recomputed" ? LodNormals::recomputed : LodNormals::carried;
+  if (a.lod_normals == "carried") c.lod.normals = LodNormals::carried;
+  else if (a.lod_normals == "recomputed") c.lod.normals = LodNormals::recomputed;
+  else if (a.lod_normals == "creased") c.lod.normals = LodNormals::creased;
+  else throw UsageError("--lod-normals must be 'carried', 'recomputed' or 'creased', got '" + a.lod_normals + "'");
 
   SceneSpec spec;
   if (!a.scene_file.empty()) spec = parse_scene_json(a.scene_file);
@@ -231,7 +232,7 @@ void add_budget_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--max-ssaa", a->max_ssaa, "super-sample the reference K x K and search factors 1..K (1..8)")->capture_default_str();
   cmd->add_option("--frames", a->frames, "timed frames per candidate, after one untimed frame")->capture_default_str();
-  cmd->add_option("--lod-normals", a->lod_normals, "MODEL: carried (original normals, creases kept) | recomputed (area-weighted)")
+  cmd->add_option("--lod-normals", a->lod_normals, "MODEL: carried (original normals, creases kept) | recomputed (area-weighted smooth) | creased (area-weighted, split above 60 degrees)")
       ->capture_default_str();
   cmd->add_option("--json", a->json, "write every measured point, the choices and the machine as JSON");
   cmd->add_option("--chart", a->chart, "error against triangles (.svg or .png), and F_time.svg against time");

@@ -160,8 +160,9 @@ void add_gen_command(CLI::App& app, int& exit_code) {
   auto* tri = lod->add_option("--triangles", o->triangles, "At most this many triangles");
   auto* ratio = lod->add_option("--ratio", o->ratio, "At most this fraction of the model's triangles, in (0, 1)");
   tri->excludes(ratio);
-  lod->add_option("--normals", o->normals, "carried (the original's, creases kept) | recomputed (area-weighted smooth)")
-      ->check(CLI::IsMember({"carried", "recomputed"}))
+  lod->add_option("--normals", o->normals,
+                  "carried (the original's, creases kept) | recomputed (area-weighted smooth) | creased (area-weighted, split above 60 degrees)")
+      ->check(CLI::IsMember({"carried", "recomputed", "creased"}))
       ->capture_default_str();
   lod->footer(kExitCodesHelp);
   lod->callback([o, &exit_code] {
@@ -181,7 +182,9 @@ void add_gen_command(CLI::App& app, int& exit_code) {
         throw UsageError("gen lod: " + o->model + " has " + std::to_string(n) + " triangles; a level of detail needs fewer than that (asked " +
                          std::to_string(budget) + ")");
       LodOptions opt;
-      opt.normals = o->normals == "recomputed" ? LodNormals::recomputed : LodNormals::carried;
+      opt.normals = o->normals == "recomputed" ? LodNormals::recomputed
+                    : o->normals == "creased"  ? LodNormals::creased
+                                               : LodNormals::carried;
       const LodLevel level = simplify_mesh(in.mesh, budget, opt);
       if (level.mesh.triangle_count() >= n)
         throw UsageError("gen lod: " + o->model + " cannot get smaller than its " + std::to_string(n) + " triangles");

@@ -132,7 +132,7 @@ std::string budget_json(const BudgetConfig& c, const BudgetResult& r, const Mach
                  {"region", budget_region_name(c.target.region)}};
   j["searched"] = {{"levels", c.shape ? json({r.levels_lo, r.levels_hi}) : json(nullptr)},
                    {"lod_ladder_triangles", c.shape ? json(nullptr) : json(r.ladder_triangles)},
-                   {"lod_normals", c.shape ? json(nullptr) : json(c.lod.normals == LodNormals::carried ? "carried" : "recomputed")},
+                   {"lod_normals", c.shape ? json(nullptr) : json(c.lod.normals == LodNormals::carried ? "carried" : c.lod.normals == LodNormals::creased ? "creased" : "recomputed")},
                    {"area_samples", r.area_samples_searched.empty() ? json(nullptr) : json(r.area_samples_searched)},
                    {"reference_area_samples", r.reference_area_samples > 0 ? json(r.reference_area_samples) : json(nullptr)},
                    {"ssaa", r.ssaa_searched.empty() ? json(nullptr) : json(r.ssaa_searched)},

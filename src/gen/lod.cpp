@@ -71,6 +71,60 @@ std::size_t simplify(const Welded& w, std::size_t target_triangles, unsigned opt
   return n / 3;
 }
 
+// Splits `m`'s shared vertices where the faces around them meet at more than
+// crease_deg: each corner's normal is the area-weighted sum of the faces
+// around its vertex that lie within crease_deg of the corner's own face.
+void crease_normals(Mesh& m, float crease_deg) {
+  const std::size_t nv = m.positions.size(), nt = m.triangles.size();
+  std::vector<glm::dvec3> area(nt);   // un-normalized: length = 2 x area
+  std::vector<glm::dvec3> unit(nt, glm::dvec3(0.0));
+  std::vector<std::uint32_t> first(nv + 1, 0), faces(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const glm::uvec3 f = m.triangles[t];
+    area[t] = glm::cross(glm::dvec3(m.positions[f.y]) - glm::dvec3(m.positions[f.x]),
+                         glm::dvec3(m.positions[f.z]) - glm::dvec3(m.positions[f.x]));
+    const double len = glm::length(area[t]);
+    if (len > 0 && std::isfinite(len)) unit[t] = area[t] / len;
+    for (int k = 0; k < 3; ++k) ++first[f[k] + 1];
+  }
+  for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) faces[fill[m.triangles[t][k]]++] = static_cast<std::uint32_t>(t);
+
+  const double cos_limit = std::cos(double(crease_deg) * 3.14159265358979323846 / 180.0);
+  Mesh out;
+  out.materials = m.materials;
+  const bool has_materials = !m.vertex_material.empty();
+  // copies[v]: the output vertices made from v so far (one per distinct normal).
+  std::vector<std::uint32_t> copy_first(nv, 0xffffffffu), copy_next;
+  out.triangles.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = m.triangles[t][k];
+      glm::dvec3 sum(0.0);
+      for (std::uint32_t i = first[v]; i < first[v + 1]; ++i)
+        if (glm::dot(unit[faces[i]], unit[t]) >= cos_limit) sum += area[faces[i]];
+      const double len = glm::length(sum);
+      const glm::vec3 n = len > 0 && std::isfinite(len) ? glm::vec3(sum / len)
+                          : glm::length(unit[t]) > 0   ? glm::vec3(unit[t])
+                                                       : glm::vec3(0.0f, 0.0f, 1.0f);
+      std::uint32_t found = 0xffffffffu;
+      for (std::uint32_t c = copy_first[v]; c != 0xffffffffu; c = copy_next[c])
+        if (out.normals[c] == n) found = c;
+      if (found == 0xffffffffu) {
+        found = static_cast<std::uint32_t>(out.positions.size());
+        out.positions.push_back(m.positions[v]);
+        out.normals.push_back(n);
+        if (has_materials) out.vertex_material.push_back(m.vertex_material[v]);
+        copy_next.push_back(copy_first[v]);
+        copy_first[v] = found;
+      }
+      out.triangles[t][k] = found;
+    }
+  m = std::move(out);
+}
+
 }  // namespace
 
 LodLevel simplify_mesh(const Mesh& original, std::size_t max_triangles, const LodOptions& options) {
@@ -101,7 +155,7 @@ LodLevel simplify_mesh(const Mesh& original, std::size_t max_triangles, const Lo
   Mesh& out = level.mesh;
   out.materials = original.materials;
   constexpr std::uint32_t kUnset = 0xffffffffu;
-  // carried: one output vertex per original vertex used; recomputed: one per welded vertex.
+  // carried: one output vertex per original vertex used; recomputed, creased: one per welded vertex.
   std::vector<std::uint32_t> new_index(carry ? original.positions.size() : w.positions.size(), kUnset);
   auto emit = [&](std::uint32_t key, std::uint32_t source) {
     if (new_index[key] == kUnset) {
@@ -134,7 +188,8 @@ LodLevel simplify_mesh(const Mesh& original, std::size_t max_triangles, const Lo
     }
     out.triangles.push_back(tri);
   }
-  if (!carry) compute_smooth_normals(out);
+  if (options.normals == LodNormals::creased) crease_normals(out, options.crease_angle_deg);
+  else if (!carry) compute_smooth_normals(out);
   return level;
 }
 

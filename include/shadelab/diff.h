@@ -2,6 +2,7 @@
 // images cover, plus a false-colour heatmap and an A | B | heatmap strip.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -56,6 +57,15 @@ struct DiffResult {
 // Throws UsageError, naming both sizes, if the images or masks differ in size.
 DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, const Coverage& cover_b,
                        double threshold = kDefaultDiffThreshold);
+
+// The pass/fail gates of `shadelab diff` (--fail, --fail-percent,
+// --max-mismatch); a gate that is not set always passes.
+struct DiffGates {
+  std::optional<double> fail_above;            // any compared channel error > this fails (NaN/Inf always do)
+  std::optional<double> fail_percent;          // more than this percentage of compared pixels over the threshold fails
+  std::optional<std::uint64_t> max_mismatch;   // more pixels than this covered in only one image fails
+};
+bool diff_passes(const DiffResult& diff, const DiffGates& gates);
 
 // The heatmap scale used when none is given: the largest finite error, or
 // 1/255 when there is none above 0.

@@ -24,6 +24,10 @@ struct Image {
 // Quantization used for every 8-bit output: round(clamp(v, 0, 1) * 255).
 std::uint8_t to_byte(float v);
 
+// The PNG file write_color writes for a .png path, in memory (for a
+// notebook's inline image). Throws OutputError.
+std::vector<std::uint8_t> encode_png(int width, int height, const std::vector<glm::vec3>& rgb);
+
 // Writes by extension: .png, .pfm or .hdr. Throws OutputError.
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb);
 // Depth as a one-channel PFM ("Pf"), window depth in [0,1].

@@ -71,5 +71,11 @@ struct ResolvedScene {
 };
 // Loads the model (or builds the default one) and fills every default.
 ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits);
+// The same with `mesh` as the model, in place of spec.model (which is not
+// loaded; spec.crease_angle_deg does not apply): framed, lit and checked
+// exactly as a loaded model. For callers that hold a mesh in memory (the
+// Python module's render(mesh=...)).
+ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits,
+                            Mesh mesh);
 
 }  // namespace shadelab

@@ -84,10 +84,11 @@ Coverage load_coverage(const Image& image, const std::string& mask_path, const c
 }
 
 bool passes(const DiffResult& d, const DiffArgs& args) {
-  if (args.fail_above && d.max_abs > *args.fail_above) return false;  // max_abs is +inf for NaN/Inf
-  if (args.fail_percent && d.over_threshold_fraction * 100.0 > *args.fail_percent) return false;
-  if (args.max_mismatch && d.coverage_mismatch > static_cast<std::uint64_t>(*args.max_mismatch)) return false;
-  return true;
+  DiffGates gates;
+  gates.fail_above = args.fail_above;
+  gates.fail_percent = args.fail_percent;
+  if (args.max_mismatch) gates.max_mismatch = static_cast<std::uint64_t>(*args.max_mismatch);
+  return diff_passes(d, gates);
 }
 
 std::string number_text(double v) {

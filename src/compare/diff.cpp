@@ -139,6 +139,13 @@ DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, 
   return r;
 }
 
+bool diff_passes(const DiffResult& d, const DiffGates& gates) {
+  if (gates.fail_above && d.max_abs > *gates.fail_above) return false;  // max_abs is +inf for NaN/Inf
+  if (gates.fail_percent && d.over_threshold_fraction * 100.0 > *gates.fail_percent) return false;
+  if (gates.max_mismatch && d.coverage_mismatch > *gates.max_mismatch) return false;
+  return true;
+}
+
 double default_heatmap_scale(const DiffResult& diff) {
   float largest = 0.0f;
   for (float e : diff.error)

@@ -941,7 +941,12 @@ Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect) {
   return c;
 }
 
-ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits) {
+namespace {
+
+// The model comes from `given` when set (an in-memory mesh), else from
+// spec.model, else it is the built-in one.
+ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits,
+                      std::optional<Mesh> given) {
   ResolvedScene out;
 
   // Settings first: they are cheap to check, the model may not be.
@@ -963,7 +968,12 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
 
   // Model.
   Scene& sc = out.scene;
-  if (spec.model) {
+  if (given) {
+    if (given->triangle_count() > limits.max_triangles)
+      throw UsageError("the mesh has " + std::to_string(given->triangle_count()) + " triangles; the limit is " +
+                       std::to_string(limits.max_triangles) + " (raise it with --max-triangles)");
+    sc.mesh = std::move(*given);
+  } else if (spec.model) {
     ObjLoadOptions options;
     options.limits = limits;
     if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
@@ -1052,6 +1062,17 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
   if (auto p = color_problem(sc.ambient); !p.empty()) throw UsageError("the ambient intensity " + p);
   if (auto p = color_problem(sc.background); !p.empty()) throw UsageError("the background " + p);
   return out;
+}
+
+}  // namespace
+
+ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits) {
+  return resolve(spec, base_settings, limits, std::nullopt);
+}
+
+ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits,
+                            Mesh mesh) {
+  return resolve(spec, base_settings, limits, std::move(mesh));
 }
 
 void frame_spec_for_shape(const AnalyticShape& s, SceneSpec& spec) {

@@ -13,6 +13,7 @@ option(SHADELAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHADELAB_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(SHADELAB_NATIVE "Compile for this machine's CPU (-march=native) instead of baseline x86-64" OFF)
 option(SHADELAB_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(SHADELAB_BUILD_PYTHON "Build the Python module (when pybind11, python3-dev and numpy are found)" ON)
 
 include(GNUInstallDirs)
 
@@ -45,4 +46,8 @@ endif()
 
 if(SHADELAB_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(SHADELAB_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -45,3 +45,29 @@ def test_exact_renders_in_threads_equal_serial():
     for t in threads:
         t.join()
     assert out == [serial, serial]
+
+
+def test_render_releases_the_gil():
+    """With a switch interval of 1,000 s, the main thread gets the GIL back
+    while the other thread renders only if render() releases it; otherwise
+    the other thread keeps it until it has finished."""
+    import sys
+    started, state = threading.Event(), {"done": False}
+
+    def work():
+        started.set()
+        shadelab.render(image={"width": 200, "height": 150}, threads=1)
+        state["done"] = True
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000)
+    try:
+        t = threading.Thread(target=work)
+        t.start()
+        started.wait()
+        seen_done = state["done"]
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert state["done"]
+    assert not seen_done, "the main thread only ran again after the render: the GIL was held"

@@ -51,13 +51,13 @@ def test_gen_renders_like_cli_gen(cli, tmp_path, shape, kwargs, flags):
     generated = getattr(shadelab.gen, shape)(center=(0.5, 0, 0), **kwargs)
     loaded = shadelab.load_obj(str(obj))
     assert generated.triangle_count == loaded.triangle_count
-    # the same corners, triangle by triangle (the loader renumbers vertices in order of use)
+    # the same corners, triangle by triangle (the loader renumbers vertices in
+    # order of use); gen writes the shortest text that reads back to the same float
     assert np.array_equal(generated.positions[generated.indices], loaded.positions[loaded.indices])
-    assert np.allclose(generated.normals[generated.indices], loaded.normals[loaded.indices], atol=1e-6)
+    assert np.array_equal(generated.normals[generated.indices], loaded.normals[loaded.indices])
     a = shadelab.render(mesh=generated, image=SMALL, camera={"eye": [1, 2, 3]})
     b = shadelab.render(mesh=loaded, image=SMALL, camera={"eye": [1, 2, 3]})
-    assert np.abs(a.color - b.color).max() <= 1e-5
-    assert np.array_equal(a.coverage, b.coverage)
+    assert a.color.tobytes() == b.color.tobytes() and a.depth.tobytes() == b.depth.tobytes()
 
 
 def test_missing_normals_are_area_weighted_smooth_normals():

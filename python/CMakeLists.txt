@@ -59,15 +59,19 @@ configure_file(shadelab/__init__.py ${SHADELAB_PYTHON_PACKAGE_DIR}/__init__.py C
 
 # Install where Debian's python3 looks: /usr/lib/python3/dist-packages for the
 # /usr prefix, <prefix>/lib/python3.X/dist-packages otherwise (on sys.path for
-# /usr/local, the default prefix).
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(default_dir lib/python3/dist-packages)
+# /usr/local, the default prefix; and for /usr too, as `--install --prefix /usr`
+# gives). Recomputed at each configure, so a new CMAKE_INSTALL_PREFIX is followed.
+set(SHADELAB_PYTHON_INSTALL_DIR "" CACHE PATH
+    "Where `cmake --install` puts the shadelab package, relative to the prefix (empty: Debian's dist-packages for the prefix)")
+if(SHADELAB_PYTHON_INSTALL_DIR)
+  set(python_install_dir ${SHADELAB_PYTHON_INSTALL_DIR})
+elseif(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(python_install_dir lib/python3/dist-packages)
 else()
-  set(default_dir lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+  set(python_install_dir lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
 endif()
-set(SHADELAB_PYTHON_INSTALL_DIR ${default_dir} CACHE PATH "Where `cmake --install` puts the shadelab package (relative to the prefix)")
-install(TARGETS shadelab_python LIBRARY DESTINATION ${SHADELAB_PYTHON_INSTALL_DIR}/shadelab)
-install(FILES shadelab/__init__.py DESTINATION ${SHADELAB_PYTHON_INSTALL_DIR}/shadelab)
+install(TARGETS shadelab_python LIBRARY DESTINATION ${python_install_dir}/shadelab)
+install(FILES shadelab/__init__.py DESTINATION ${python_install_dir}/shadelab)
 
 if(NOT SHADELAB_BUILD_TESTS)
   return()
@@ -92,5 +96,5 @@ endforeach()
 set(install_check ${CMAKE_CURRENT_BINARY_DIR}/install-check)
 add_test(NAME Python.InstalledModuleImports
   COMMAND sh -c "rm -rf '${install_check}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${install_check}' >/dev/null && \
-    cd / && PYTHONPATH='${install_check}/${SHADELAB_PYTHON_INSTALL_DIR}' '${Python_EXECUTABLE}' -c \
+    cd / && PYTHONPATH='${install_check}/${python_install_dir}' '${Python_EXECUTABLE}' -c \
     \"import shadelab; f = shadelab.render(image={'width': 8, 'height': 6}); assert f.color.shape == (6, 8, 3); assert shadelab.__file__.startswith('${install_check}'), shadelab.__file__\"")

@@ -12,12 +12,12 @@
 #include <optional>
 
 #include "bench_scene.h"
-#include "illumination/blinn_phong.h"
-#include "illumination/registry.h"
+#include "illumination/lights.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
+#include "shadelab/illumination.h"
 #include "shadelab/render.h"
 
 using namespace shadelab;
@@ -47,7 +47,7 @@ struct Prepared {
     const Viewport vp(kW, kH);
     vin.emplace(VertexStageInput{&scene.mesh, scene.model,
                            scene.camera.projection(static_cast<float>(kW) / kH) * scene.camera.view(), vp,
-                           Shading::phong, &env, &materials, find_illumination("blinn-phong")->shade});
+                           Shading::phong, &env, &materials, find_illumination_model("blinn-phong")->shade});
     run_vertex_stage(*vin, vb);
     grid.tile = 128, grid.tiles_x = (kW + 127) / 128, grid.tiles_y = (kH + 127) / 128;
     const auto n = static_cast<std::uint32_t>(scene.mesh.triangles.size());
@@ -143,7 +143,7 @@ void BM_ShadeBatch(benchmark::State& state) {
   }
   for (auto _ : state) {
     ShadeBatch b = in;
-    shade_batch<BlinnPhong>(p.env, p.materials[0], b, kShadeBatch);
+    p.vin->shade(p.env, p.materials[0], b, kShadeBatch);  // blinn-phong
     benchmark::DoNotOptimize(b.r);
   }
   set_kernel_isa(best_kernel_isa());

@@ -58,6 +58,18 @@ $S compare --shape sphere:0,0,0,1 --levels 8 --modes gouraud,phong --size 160x12
   --kd 0.8,0.3,0.2 --ks 0.6,0.6,0.6 --shininess 100 --light point:3,4,5:1,1,1 --light dir:-1,-0.2,0.3:0.2,0.2,0.4 \
   --title "The missing highlight" -o "$OUT/gallery_missing_highlight.png"
 
+# docs/illumination.md: every built-in illumination model in flat, Gouraud and
+# Phong on a coarse (8) and a fine (32 segment) sphere, with the exact render.
+for model in $($S models --json | sed -n 's/^    "name": "\(.*\)",$/\1/p'); do
+  case "$model" in
+    oren-nayar) P="--param sigma=0.5" ;;
+    cook-torrance) P="--param roughness=0.3" ;;
+    *) P="" ;;
+  esac
+  $S compare --shape sphere:0,0,0,1 --levels 8,32 --modes flat,gouraud,phong --lighting "$model" $P $LOOK \
+    --size 120x90 --no-heatmaps --title "$model: coarse (8) and fine (32 segments)" -o "$OUT/models_$model.png"
+done
+
 # Speed against accuracy: the sweep and its charts.
 mkdir -p "$BENCH_OUT"
 $S bench --preset docs --threads "$BENCH_THREADS" --out "$BENCH_OUT" | tee "$BENCH_OUT/summary.txt"

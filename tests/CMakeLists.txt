@@ -12,6 +12,25 @@ target_compile_definitions(shadelab_tests PRIVATE
   SHADELAB_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models"
   SHADELAB_CLI="$<TARGET_FILE:shadelab>")
 add_dependencies(shadelab_tests shadelab)
+
+# Plugins the tests load: the example's Minnaert model (so every registry
+# test covers an out-of-tree model too), one claiming another shadelab
+# version, and a shared object that is no plugin. The test binary exports
+# shadelab's symbols to them, as the CLI does.
+add_library(shadelab-model-minnaert MODULE ${PROJECT_SOURCE_DIR}/examples/custom-model/minnaert.cpp)
+add_library(shadelab_test_other_version MODULE plugins/other_version.cpp)
+add_library(shadelab_test_not_a_plugin MODULE plugins/not_a_plugin.cpp)
+foreach(t shadelab-model-minnaert shadelab_test_other_version shadelab_test_not_a_plugin)
+  target_link_libraries(${t} PRIVATE shadelab::model_api)
+  set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+endforeach()
+set_target_properties(shadelab-model-minnaert PROPERTIES PREFIX "lib")
+set_target_properties(shadelab_tests PROPERTIES ENABLE_EXPORTS ON)
+add_dependencies(shadelab_tests shadelab-model-minnaert shadelab_test_other_version shadelab_test_not_a_plugin)
+target_compile_definitions(shadelab_tests PRIVATE
+  SHADELAB_TEST_PLUGIN="$<TARGET_FILE:shadelab-model-minnaert>"
+  SHADELAB_TEST_PLUGIN_OTHER_VERSION="$<TARGET_FILE:shadelab_test_other_version>"
+  SHADELAB_TEST_NOT_A_PLUGIN="$<TARGET_FILE:shadelab_test_not_a_plugin>")
 gtest_discover_tests(shadelab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # find_package(shadelab) after `cmake --install`: install into a scratch
@@ -25,6 +44,24 @@ add_test(NAME Install.FindPackageConsumerBuildsAndRuns
     '${CMAKE_COMMAND}' --build '${SHADELAB_CONSUMER_DIR}/build' >/dev/null && \
     '${SHADELAB_CONSUMER_DIR}/build/consumer'")
 set_tests_properties(Install.FindPackageConsumerBuildsAndRuns PROPERTIES TIMEOUT 300)
+
+# examples/custom-model against the installed shadelab: the program with the
+# model compiled in, and the plugin through the installed CLI.
+set(SHADELAB_EXAMPLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/custom-model)
+add_test(NAME Install.CustomModelExampleBuildsAndRuns
+  COMMAND sh -c "set -e; rm -rf '${SHADELAB_EXAMPLE_DIR}'; \
+    '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${SHADELAB_EXAMPLE_DIR}/prefix' >/dev/null; \
+    '${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/examples/custom-model' -B '${SHADELAB_EXAMPLE_DIR}/build' -G '${CMAKE_GENERATOR}' \
+      -DCMAKE_PREFIX_PATH='${SHADELAB_EXAMPLE_DIR}/prefix' >/dev/null; \
+    '${CMAKE_COMMAND}' --build '${SHADELAB_EXAMPLE_DIR}/build' >/dev/null; \
+    '${SHADELAB_EXAMPLE_DIR}/build/minnaert_demo' '${SHADELAB_EXAMPLE_DIR}/demo.png' 1.8; \
+    test -s '${SHADELAB_EXAMPLE_DIR}/demo.png'; \
+    '${SHADELAB_EXAMPLE_DIR}/prefix/bin/shadelab' --plugin '${SHADELAB_EXAMPLE_DIR}/build/libshadelab-model-minnaert.so' \
+      render --lighting minnaert --param k=1.8 --size 64x48 -o '${SHADELAB_EXAMPLE_DIR}/plugin.png'; \
+    test -s '${SHADELAB_EXAMPLE_DIR}/plugin.png'; \
+    '${SHADELAB_EXAMPLE_DIR}/prefix/bin/shadelab' --plugin '${SHADELAB_EXAMPLE_DIR}/build/libshadelab-model-minnaert.so' models \
+      | grep -q 'param k=1.5'")
+set_tests_properties(Install.CustomModelExampleBuildsAndRuns PROPERTIES TIMEOUT 300)
 
 # Regenerate the golden images after an intended change.
 add_custom_target(update-goldens

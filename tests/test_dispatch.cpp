@@ -4,13 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <random>
+#include <set>
+#include <sstream>
+#include <tuple>
 
-#include "illumination/blinn_phong.h"
-#include "illumination/lambert.h"
-#include "illumination/phong.h"
-#include "illumination/shade_kernel.h"
+#include "illumination/lights.h"
+#include "registered_models.h"
+#include "shadelab/cpu_dispatch.h"
 #include "shadelab/generators.h"
+#include "shadelab/illumination.h"
 #include "shadelab/render.h"
 
 using namespace shadelab;
@@ -43,37 +47,22 @@ ShadeEnv every_light_kind() {
   return env;
 }
 
-template <class Model>
-void expect_same_batches() {
-  IsaGuard guard;
-  const ShadeEnv env = every_light_kind();
-  ShadeMaterial mat;
-  mat.ambient = glm::vec3(0.1f), mat.kd = glm::vec3(0.8f, 0.3f, 0.2f), mat.ks = glm::vec3(0.6f), mat.m = 40.0f;
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
-  for (int trial = 0; trial < 50; ++trial) {
-    ShadeBatch in;
-    for (int i = 0; i < kShadeBatch; ++i) {
-      in.px[i] = u(rng), in.py[i] = u(rng), in.pz[i] = u(rng);
-      const glm::vec3 n = safe_normalize(glm::vec3(u(rng), u(rng), u(rng)));
-      in.nx[i] = n.x, in.ny[i] = n.y, in.nz[i] = n.z;
+// The CPU's feature flags as the kernel reports them, for an answer that
+// does not go through __builtin_cpu_supports.
+std::set<std::string> cpu_flags() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("flags", 0) == 0) {
+      std::istringstream words(line.substr(line.find(':') + 1));
+      std::set<std::string> out;
+      for (std::string w; words >> w;) out.insert(w);
+      return out;
     }
-    const int count = trial % 2 ? kShadeBatch : 1 + trial % kShadeBatch;  // full batches and remainders
-    set_kernel_isa(KernelIsa::baseline);
-    ShadeBatch ref = in;
-    shade_batch<Model>(env, mat, ref, count);
-    for (KernelIsa isa : available_isas()) {
-      ASSERT_EQ(set_kernel_isa(isa), isa);
-      ShadeBatch got = in;
-      shade_batch<Model>(env, mat, got, count);
-      for (int i = 0; i < count; ++i) {
-        ASSERT_EQ(std::memcmp(&got.r[i], &ref.r[i], sizeof(float)), 0) << kernel_isa_name(isa) << " lane " << i;
-        ASSERT_EQ(std::memcmp(&got.g[i], &ref.g[i], sizeof(float)), 0) << kernel_isa_name(isa) << " lane " << i;
-        ASSERT_EQ(std::memcmp(&got.b[i], &ref.b[i], sizeof(float)), 0) << kernel_isa_name(isa) << " lane " << i;
-      }
-    }
-  }
+  return {};
 }
+
+const char* isa_test_name(KernelIsa isa) { return kernel_isa_name(isa); }
 
 Scene sphere_scene(int segments, glm::vec3 eye) {
   Scene s;
@@ -89,18 +78,87 @@ Scene sphere_scene(int segments, glm::vec3 eye) {
 
 }  // namespace
 
-TEST(Dispatch, ReportsAVariant) {
-  EXPECT_LE(static_cast<int>(kernel_isa()), static_cast<int>(best_kernel_isa()));
-  EXPECT_STRNE(kernel_isa_name(kernel_isa()), "");
+// The best variant is what /proc/cpuinfo says the CPU has; forcing a
+// variant sets exactly that one (or the best, when asked for more).
+TEST(Dispatch, PicksTheVariantTheCpuHas) {
+  const std::set<std::string> f = cpu_flags();
+  if (f.empty()) GTEST_SKIP() << "no /proc/cpuinfo flags line: cannot check the detection independently";
+  auto has = [&](std::initializer_list<const char*> names) {
+    for (const char* n : names)
+      if (!f.count(n)) return false;
+    return true;
+  };
+  const KernelIsa want = has({"avx512f", "avx512vl", "avx512bw", "avx512dq", "avx512cd", "avx2"}) ? KernelIsa::avx512
+                         : has({"avx2", "bmi2"})                                                 ? KernelIsa::avx2
+                                                                                                 : KernelIsa::baseline;
+  EXPECT_EQ(kernel_isa_name(best_kernel_isa()), std::string(kernel_isa_name(want)));
   IsaGuard guard;
-  EXPECT_EQ(set_kernel_isa(KernelIsa::baseline), KernelIsa::baseline);  // always available
+  for (KernelIsa k : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
+    const KernelIsa expect = static_cast<int>(k) <= static_cast<int>(want) ? k : want;
+    EXPECT_EQ(set_kernel_isa(k), expect) << kernel_isa_name(k);
+    EXPECT_EQ(kernel_isa(), expect) << kernel_isa_name(k);
+  }
 }
 
-TEST(Dispatch, ShadingKernelsAreBitIdenticalAcrossIsas) {
-  expect_same_batches<BlinnPhong>();
-  expect_same_batches<PhongReflection>();
-  expect_same_batches<Lambert>();
+// Every registered model's kernel, in every variant, against the baseline
+// bit for bit, across every light kind and parameters across the declared range.
+class ModelIsa : public ::testing::TestWithParam<std::tuple<std::string, KernelIsa>> {};
+
+TEST_P(ModelIsa, ShadingKernelIsBitIdenticalToBaseline) {
+  const auto& [name, isa] = GetParam();
+  if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa()))
+    GTEST_SKIP() << "this CPU has no " << kernel_isa_name(isa) << ": that variant is not checked here";
+  const IlluminationModel* model = find_illumination_model(name);
+  ASSERT_NE(model, nullptr);
+  IsaGuard guard;
+  const ShadeEnv env = every_light_kind();
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<float> u(-1.5f, 1.5f), t(0.0f, 1.0f);
+  for (int trial = 0; trial < 50; ++trial) {
+    ShadeMaterial mat;
+    mat.ambient = glm::vec3(0.1f), mat.kd = glm::vec3(0.8f, 0.3f, 0.2f), mat.ks = glm::vec3(0.6f), mat.m = 40.0f;
+    if (trial % 5 == 1) mat.kd = glm::vec3(0.0f);  // the masked instantiations too
+    if (trial % 5 == 2) mat.ks = glm::vec3(0.0f);
+    for (std::size_t i = 0; i < model->info.params.size(); ++i) {
+      const IlluminationParamInfo& p = model->info.params[i];
+      const float lo = p.min_open ? std::nextafter(p.min_value, p.max_value) : p.min_value;
+      const float hi = p.max_open ? std::nextafter(p.max_value, p.min_value) : p.max_value;
+      mat.params.value[i] = trial == 0 ? lo : trial == 3 ? hi : lo + (hi - lo) * t(rng);
+    }
+    ShadeBatch in;
+    for (int i = 0; i < kShadeBatch; ++i) {
+      in.px[i] = u(rng), in.py[i] = u(rng), in.pz[i] = u(rng);
+      const glm::vec3 n = safe_normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      in.nx[i] = n.x, in.ny[i] = n.y, in.nz[i] = n.z;
+    }
+    const int count = trial % 2 ? kShadeBatch : 1 + trial % kShadeBatch;  // full batches and remainders
+    ASSERT_EQ(set_kernel_isa(KernelIsa::baseline), KernelIsa::baseline);
+    ShadeBatch ref = in, ref_split = in;
+    ShadeSpecular ref_spec;
+    model->shade(env, mat, ref, count);
+    model->shade_split(env, mat, ref_split, ref_spec, count);
+    ASSERT_EQ(set_kernel_isa(isa), isa);
+    ShadeBatch got = in, got_split = in;
+    ShadeSpecular got_spec;
+    model->shade(env, mat, got, count);
+    model->shade_split(env, mat, got_split, got_spec, count);
+    for (int i = 0; i < count; ++i) {
+      ASSERT_EQ(std::memcmp(&got.r[i], &ref.r[i], sizeof(float)), 0) << "lane " << i;
+      ASSERT_EQ(std::memcmp(&got.g[i], &ref.g[i], sizeof(float)), 0) << "lane " << i;
+      ASSERT_EQ(std::memcmp(&got.b[i], &ref.b[i], sizeof(float)), 0) << "lane " << i;
+      ASSERT_EQ(std::memcmp(&got_split.r[i], &ref_split.r[i], sizeof(float)), 0) << "split lane " << i;
+      ASSERT_EQ(std::memcmp(&got_spec.g[i], &ref_spec.g[i], sizeof(float)), 0) << "split lane " << i;
+    }
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Registry, ModelIsa,
+                         ::testing::Combine(::testing::ValuesIn(shadelab::testing::models_under_test()),
+                                            ::testing::Values(KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512)),
+                         [](const auto& info) {
+                           return shadelab::testing::model_test_name(std::get<0>(info.param)) + "_" +
+                                  isa_test_name(std::get<1>(info.param));
+                         });
 
 TEST(Dispatch, RenderedImagesAreBitIdenticalAcrossIsas) {
   IsaGuard guard;

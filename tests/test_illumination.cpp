@@ -2,13 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <set>
 
-#include "illumination/blinn_phong.h"
-#include "illumination/lambert.h"
 #include "illumination/lights.h"
-#include "illumination/phong.h"
-#include "illumination/registry.h"
 #include "shadelab/illumination.h"
+#include "shadelab/render.h"
 
 using namespace shadelab;
 using glm::vec3;
@@ -23,7 +22,7 @@ vec3 shade_one(const char* model, vec3 p, vec3 n, vec3 eye, const ShadeMaterial&
   ShadeBatch b;
   b.px[0] = p.x, b.py[0] = p.y, b.pz[0] = p.z;
   b.nx[0] = n.x, b.ny[0] = n.y, b.nz[0] = n.z;
-  const IlluminationEntry* e = find_illumination(model);
+  const IlluminationModel* e = find_illumination_model(model);
   EXPECT_NE(e, nullptr);
   e->shade(env, mat, b, 1);
   return {b.r[0], b.g[0], b.b[0]};
@@ -37,13 +36,60 @@ ShadeMaterial mat(vec3 ambient, vec3 kd, vec3 ks, float m) {
 
 }  // namespace
 
-TEST(Illumination, RegistryListsTheThreeModels) {
-  const auto models = illumination_models();
-  ASSERT_EQ(models.size(), 3u);
-  EXPECT_EQ(models[0].name, "blinn-phong");
-  EXPECT_TRUE(has_illumination_model("phong"));
-  EXPECT_TRUE(has_illumination_model("lambert"));
+// Every file in src/illumination/models/ is a registered built-in model
+// (named as the file, '_' -> '-'), and nothing else is built in: the static
+// library keeps every model (see src/CMakeLists.txt).
+TEST(Illumination, EveryModelFileIsRegistered) {
+  std::set<std::string> files;
+  for (const auto& f : std::filesystem::directory_iterator(std::filesystem::path(SHADELAB_SOURCE_DIR) / "src/illumination/models")) {
+    std::string stem = f.path().stem().string();
+    for (char& c : stem) c = c == '_' ? '-' : c;
+    if (f.path().extension() == ".cpp") files.insert(stem);
+  }
+  std::set<std::string> builtin;
+  for (const auto& m : illumination_models())
+    if (m.origin == "built-in") builtin.insert(m.name);
+  EXPECT_EQ(builtin, files);
+  EXPECT_TRUE(has_illumination_model(RenderSettings{}.lighting));  // the default exists
   EXPECT_FALSE(has_illumination_model("gooch"));
+}
+
+TEST(Illumination, DeclaredParamsAreListedWithValidDefaults) {
+  for (const auto& m : illumination_models()) {
+    std::set<std::string> names;
+    for (const auto& p : m.params) {
+      EXPECT_TRUE(names.insert(p.name).second) << m.name << ": " << p.name << " declared twice";
+      EXPECT_EQ(model_param_problem(p, p.default_value), "") << m.name;
+      EXPECT_NE(model_param_problem(p, std::nextafter(p.min_value, -1e30f)), "") << m.name << " " << p.name;
+      EXPECT_NE(model_param_problem(p, std::nextafter(p.max_value, 1e30f)), "") << m.name << " " << p.name;
+      EXPECT_NE(model_param_problem(p, NAN), "") << m.name;
+      EXPECT_FALSE(p.summary.empty());
+    }
+  }
+}
+
+TEST(Illumination, ParamValuesCheckNamesAndRanges) {
+  const IlluminationModel* ct = find_illumination_model("cook-torrance");
+  ASSERT_NE(ct, nullptr);
+  EXPECT_EQ(model_param_values(*ct, {}).value[0], 0.5f);  // the default
+  EXPECT_EQ(model_param_values(*ct, {{"roughness", 0.25f}}).value[0], 0.25f);
+  try {
+    model_param_values(*ct, {{"rougness", 0.25f}});
+    FAIL() << "an unknown parameter was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'roughness'?"), std::string::npos) << e.what();
+  }
+  try {
+    model_param_values(*ct, {{"roughness", 0.0f}});
+    FAIL() << "roughness 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("roughness = 0 is out of range (0, 1]"), std::string::npos) << e.what();
+  }
+  // A non-strict (MTL) parameter applies only where the model declares it.
+  const IlluminationModel* bp = find_illumination_model("blinn-phong");
+  ASSERT_NE(bp, nullptr);
+  EXPECT_NO_THROW(model_param_values(*bp, {{"roughness", 0.3f, false}}));
+  EXPECT_THROW(model_param_values(*bp, {{"roughness", 0.3f, true}}), std::invalid_argument);
 }
 
 TEST(Illumination, AmbientTermIsKaTimesIa) {

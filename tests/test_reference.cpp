@@ -88,9 +88,7 @@ Comparison compare(const Scene& s, const Frame& f, Expected expected) {
       if (std::min({h.u, h.v, 1 - h.u - h.v}) < 0.01) continue;  // near an edge: either triangle may own it
       const dvec3 want = expected(h);
       const vec3 got = f.color[f.index(x, y)];
-      const double err = glm::length(glm::abs(dvec3(got) - want) * 0.0 + glm::abs(dvec3(got) - want));
       const double e = std::max({std::fabs(got.r - want.r), std::fabs(got.g - want.g), std::fabs(got.b - want.b)});
-      (void)err;
       c.max_err = std::max(c.max_err, e);
       c.sum_err += e;
       ++c.compared;

@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "illumination/shade_kernel.h"
+#include "shadelab/cpu_dispatch.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
 

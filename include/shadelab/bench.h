@@ -12,6 +12,7 @@
 
 #include "shadelab/analytic.h"
 #include "shadelab/light.h"
+#include "shadelab/material.h"
 #include "shadelab/render.h"
 #include "shadelab/svg_chart.h"
 
@@ -41,6 +42,7 @@ struct BenchConfig {
   int frames = 5;   // timed frames per point: median, min, max
   int threads = 0;  // 0 = all hardware threads
   std::string lighting = "blinn-phong";
+  std::vector<MaterialParam> params;  // the model's own parameters (--param), on every material
   // The specular highlight region: pixels where the truth rendered with the
   // specular term alone exceeds this in some channel.
   double highlight_threshold = 0.1;

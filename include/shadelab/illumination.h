@@ -1,14 +1,18 @@
-// The pluggable illumination model, as seen from outside the renderer.
+// The registry of illumination models, as seen from outside the renderer.
 //
-// A model only says how much of light j a surface point reflects: the
-// renderer sums, for every light j,
-//     I += I_j * ( k_d * Model::diffuse(n, l) + k_s * Model::specular(n, l, e, m) )
-// on top of the ambient term k_a * I_a, and clamps to [0,1].
-// See src/illumination/blinn_phong.h for a complete model in one short file
-// and docs/illumination.md for how to add one.
+// A model only says how much of light j a surface point reflects (see
+// illumination_model.h, the contract for writing one); the renderer adds
+// the ambient term k_a I_a, sums over the lights and clamps to [0,1]. The
+// registry holds the built-in models (src/illumination/models/, one file
+// each), models a program registers itself, and models from plugins.
+// Register and load plugins before rendering: the registry is not locked.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "shadelab/illumination_model.h"
+#include "shadelab/material.h"
 
 namespace shadelab {
 
@@ -25,9 +29,30 @@ struct IlluminationInfo {
   std::string name;     // as given to --lighting
   std::string summary;  // one line for --help
   std::vector<IlluminationParamInfo> params;  // empty for the lecture's models
+  std::string origin;   // "built-in", "program" or the plugin's path
 };
 
-std::vector<IlluminationInfo> illumination_models();
+// A registered model: its description and its batch kernels.
+struct IlluminationModel {
+  IlluminationInfo info;
+  ShadeFn shade = nullptr;             // clamped colors
+  ShadeSplitFn shade_split = nullptr;  // diffuse and specular sums apart
+  bool has_specular = true;
+};
+
+std::vector<IlluminationInfo> illumination_models();  // in registration order, built-ins first
 bool has_illumination_model(const std::string& name);
+const IlluminationModel* find_illumination_model(std::string_view name);  // nullptr if unknown
+
+// "" if `value` is valid for `param`, else e.g. "sigma = 2 is out of range [0, 1.5708]".
+std::string model_param_problem(const IlluminationParamInfo& param, float value);
+// "[0, 1.5708]" or "(0, 1]".
+std::string model_param_range(const IlluminationParamInfo& param);
+
+// The values a model's kernel reads for a material: the declared defaults,
+// then the material's params by name. Throws std::invalid_argument for a
+// strict parameter the model does not declare or any value out of range
+// (non-strict ones, e.g. from MTL, apply only where the model declares them).
+ModelParams model_param_values(const IlluminationModel& model, const std::vector<MaterialParam>& given);
 
 }  // namespace shadelab

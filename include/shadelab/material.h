@@ -1,10 +1,30 @@
 // Surface reflectance: the lecture's material constants, per RGB channel.
 #pragma once
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
 namespace shadelab {
+
+// A parameter of the illumination model, by name (e.g. "roughness" = 0.3).
+// Strict ones (the CLI's --param, a scene's "params") must name a parameter
+// of the model in use; the others (mapped from MTL keys) apply where it has one.
+struct MaterialParam {
+  std::string name;
+  float value = 0.0f;
+  bool strict = true;
+};
+
+// Sets `name` in `params` (replacing an earlier value of that name).
+inline void set_material_param(std::vector<MaterialParam>& params, const MaterialParam& p) {
+  for (MaterialParam& q : params)
+    if (q.name == p.name) {
+      q = p;
+      return;
+    }
+  params.push_back(p);
+}
 
 struct Material {
   glm::vec3 ka{0.1f};       // k_a: fraction of the ambient light I_a reflected
@@ -12,6 +32,7 @@ struct Material {
   glm::vec3 ks{0.3f};       // k_s: specular reflectance
   float shininess = 32.0f;  // m: specular exponent (large m = small, sharp highlight)
   std::string name;         // from the MTL file, for messages
+  std::vector<MaterialParam> params;  // the illumination model's own parameters
 };
 
 // Optional per-field overrides (from the CLI or a scene file) applied on top of
@@ -20,13 +41,15 @@ struct MaterialOverride {
   bool has_ka = false, has_kd = false, has_ks = false, has_shininess = false;
   glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f};
   float shininess = 0.0f;
+  std::vector<MaterialParam> params;  // replace the material's of the same name
   void apply(Material& m) const {
     if (has_ka) m.ka = ka;
     if (has_kd) m.kd = kd;
     if (has_ks) m.ks = ks;
     if (has_shininess) m.shininess = shininess;
+    for (const MaterialParam& p : params) set_material_param(m.params, p);
   }
-  bool any() const { return has_ka || has_kd || has_ks || has_shininess; }
+  bool any() const { return has_ka || has_kd || has_ks || has_shininess || !params.empty(); }
 };
 
 }  // namespace shadelab

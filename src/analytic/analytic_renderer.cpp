@@ -8,9 +8,10 @@
 
 #include "analytic/ray_shapes.h"
 #include "core/strict_parse.h"
-#include "illumination/registry.h"
+#include "illumination/lights.h"
 #include "shadelab/analytic.h"
 #include "shadelab/error.h"
+#include "shadelab/illumination.h"
 
 namespace shadelab {
 
@@ -63,7 +64,7 @@ std::string shape_to_string(const AnalyticShape& s) {
 
 void render_analytic(const AnalyticShape& shape, const Scene& scene, const RenderSettings& settings, Frame& frame) {
   if (settings.width < 1 || settings.height < 1) throw std::invalid_argument("image size must be positive");
-  const IlluminationEntry* model = find_illumination(settings.lighting);
+  const IlluminationModel* model = find_illumination_model(settings.lighting);
   if (!model) throw std::invalid_argument("unknown illumination model '" + settings.lighting + "'");
   frame.resize(settings.width, settings.height);
 
@@ -80,6 +81,7 @@ void render_analytic(const AnalyticShape& shape, const Scene& scene, const Rende
   sm.kd = settings.terms.diffuse ? mat.kd : glm::vec3(0.0f);
   sm.ks = settings.terms.specular ? mat.ks : glm::vec3(0.0f);
   sm.m = mat.shininess;
+  sm.params = model_param_values(*model, mat.params);
   ShadeEnv env;
   env.eye = cam.eye;
   prepare_lights(scene.lights, env.lights);

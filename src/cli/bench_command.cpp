@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/scene_flags.h"
 #include "core/strict_parse.h"
 #include "shadelab/bench.h"
 #include "shadelab/error.h"
@@ -26,7 +27,7 @@ namespace {
 
 struct Args {
   std::string preset, out, chart, shapes, levels, modes, sizes, rigs, lighting;
-  std::vector<std::string> models;
+  std::vector<std::string> models, params;
   bool quick = false, quiet = false;
   int threads = 0;
   std::optional<int> frames, warmup;
@@ -130,6 +131,7 @@ int run(const Args& a) {
     if (!has_illumination_model(a.lighting)) throw UsageError("unknown --lighting '" + a.lighting + "'");
     c.lighting = a.lighting;
   }
+  for (const std::string& p : a.params) set_material_param(c.params, parse_param_flag(p));
   if (a.frames) c.frames = *a.frames;
   if (a.warmup) c.warmup = *a.warmup;
   if (a.highlight_threshold) c.highlight_threshold = *a.highlight_threshold;
@@ -224,6 +226,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--sizes,--size", a->sizes, "image sizes WxH,WxH");
   cmd->add_option("--rigs", a->rigs, "light rigs: " + rigs);
   cmd->add_option("--lighting", a->lighting, "illumination model (default blinn-phong)");
+  cmd->add_option("--param", a->params, kParamFlagHelp);
   cmd->add_option("--frames", a->frames, "timed frames per point (median, min, max)");
   cmd->add_option("--warmup", a->warmup, "untimed frames before them");
   cmd->add_option("--threads", a->threads, "worker threads (default: all)");

@@ -35,5 +35,11 @@ void add_convergence_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
 void add_study_command(CLI::App& app, int& exit_code);
+void add_models_command(CLI::App& app, int& exit_code);
+
+// Loads every `--plugin PATH` given before the subcommand (they must be
+// loaded before the subcommands list the models). Returns an exit code: 0,
+// or kExitUsage / kExitInput after printing the error.
+int load_plugin_flags(int argc, char** argv);
 
 }  // namespace shadelab::cli

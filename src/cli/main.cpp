@@ -32,6 +32,7 @@ void suggest_flags(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int code = shadelab::cli::load_plugin_flags(argc, argv); code != 0) return code;
   CLI::App app{"shadelab: a CPU rasterizer for comparing flat, Gouraud and Phong shading"};
   app.footer(shadelab::cli::kExitCodesHelp);
   app.require_subcommand(1);
@@ -44,6 +45,10 @@ int main(int argc, char** argv) {
   shadelab::cli::add_bench_command(app, exit_code);
   shadelab::cli::add_compare_command(app, exit_code);
   shadelab::cli::add_study_command(app, exit_code);
+  shadelab::cli::add_models_command(app, exit_code);
+  std::vector<std::string> plugins;  // loaded above, before the subcommands were built
+  app.add_option("--plugin", plugins,
+                 "load illumination models from a shared object (repeatable; before the subcommand)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -28,9 +28,20 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& f, const std::string& size_help)
   cmd.add_option("--kd", f.kd, "diffuse reflectance k_d R,G,B (overrides MTL Kd)");
   cmd.add_option("--ks", f.ks, "specular reflectance k_s R,G,B (overrides MTL Ks)");
   cmd.add_option("--shininess", f.shininess, "specular exponent m (overrides MTL Ns)");
+  cmd.add_option("--param", f.params, kParamFlagHelp);
   cmd.add_option("--light", f.lights, "a light (repeatable; default: a key and a fill light)");
   cmd.add_option("--background", f.background, "background color R,G,B (default 0,0,0)");
   cmd.add_flag("--cull", f.cull, "cull back faces (default off, as OpenGL)");
+}
+
+const char* const kParamFlagHelp =
+    "an illumination-model parameter NAME=VALUE on every material (repeatable; see `shadelab models`)";
+
+MaterialParam parse_param_flag(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError("--param '" + text + "' must be NAME=VALUE, e.g. --param roughness=0.3");
+  return {text.substr(0, eq), parse_float_strict(text.substr(eq + 1), "--param " + text.substr(0, eq)), true};
 }
 
 void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
@@ -50,6 +61,7 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
   if (!f.ka.empty()) s.material.has_ka = true, s.material.ka = parse_vec3(f.ka, "--ka");
   if (!f.kd.empty()) s.material.has_kd = true, s.material.kd = parse_vec3(f.kd, "--kd");
   if (!f.ks.empty()) s.material.has_ks = true, s.material.ks = parse_vec3(f.ks, "--ks");
+  for (const std::string& p : f.params) set_material_param(s.material.params, parse_param_flag(p));
   if (!f.shininess.empty()) s.material.has_shininess = true, s.material.shininess = parse_float_strict(f.shininess, "--shininess");
   if (!f.size.empty()) {
     const glm::ivec2 wh = parse_size(f.size);

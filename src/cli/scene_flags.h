@@ -20,16 +20,22 @@ struct SceneFlags {
   // locale, no nan/inf, nothing after the number); CLI11 would take "nan".
   std::string fov, near, far, shininess;
   std::vector<std::string> lights;
+  std::vector<std::string> params;  // --param NAME=VALUE
   bool cull = false;
 };
 
 // Registers --lighting --size --eye --target --up --fov --near --far --ia
-// --ka --kd --ks --shininess --light --background --cull on `cmd`.
+// --ka --kd --ks --shininess --param --light --background --cull on `cmd`.
 void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const std::string& size_help);
 
 // Sets the SceneSpec fields the given flags name (the others stay unset, so
 // a scene file or the defaults fill them). Throws UsageError naming the flag.
 void apply_scene_flags(const SceneFlags& flags, SceneSpec& spec);
+
+// One --param NAME=VALUE (the value parsed strictly). Whether the model has
+// the parameter is checked once the model is known (resolve_scene).
+MaterialParam parse_param_flag(const std::string& text);
+extern const char* const kParamFlagHelp;
 
 
 }  // namespace shadelab::cli

@@ -23,6 +23,7 @@
 #include "shadelab/convergence.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
+#include "shadelab/illumination.h"
 #include "shadelab/generators.h"
 #include "shadelab/image_io.h"
 #include "shadelab/scene_file.h"
@@ -219,6 +220,14 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
     for (int l : s.levels)
       if (s.analytic && (l < 3 || l > 4096)) throw UsageError("bench: each level is an integer in [3, 4096]");
 
+  if (const IlluminationModel* model = find_illumination_model(c.lighting)) {
+    try {
+      model_param_values(*model, c.params);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("bench: ") + e.what());
+    }
+  }
+
   std::vector<BenchRow> rows;
   rows.reserve(total);
   RenderSettings base;
@@ -258,6 +267,11 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
           const glm::vec3 center = 0.5f * (b.min + b.max);
           const float radius = std::max(0.5f * glm::length(b.max - b.min), 1e-6f);
           scene.lights = bench_rig(rig, center, radius);
+        }
+        if (!c.params.empty()) {  // --param: the model's own parameters, on every material
+          if (scene.mesh.materials.empty()) scene.mesh.materials.push_back(Material{});
+          for (Material& m : scene.mesh.materials)
+            for (const MaterialParam& p : c.params) set_material_param(m.params, p);
         }
         const std::vector<int> levels = shape.analytic ? shape.levels : std::vector<int>{0};
         for (int level : levels) {

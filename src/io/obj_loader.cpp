@@ -486,7 +486,7 @@ struct FieldScan {
 };
 
 struct MaterialScan {
-  FieldScan ka, kd, ks, ns;
+  FieldScan ka, kd, ks, ns, pr;
 };
 
 // The number syntax tinyobj's parser understands ("1", "-.5", "2.5E-3");
@@ -557,6 +557,7 @@ std::vector<MaterialScan> scan_mtl(const Buffer& b) {
       if (s[0] == 'K' && s[1] == 'd') m.kd = scan_field(s + 3, e, l, 3);
       if (s[0] == 'K' && s[1] == 's') m.ks = scan_field(s + 3, e, l, 3);
       if (s[0] == 'N' && s[1] == 's') m.ns = scan_field(s + 3, e, l, 1);
+      if (s[0] == 'P' && s[1] == 'r') m.pr = scan_field(s + 3, e, l, 1);
     }
     return true;
   });
@@ -630,6 +631,12 @@ Material convert_material(const tinyobj::material_t& tm, const MaterialScan& sca
       m.shininess = s;
     }
   }
+  // The PBR extension's Pr is the illumination model's "roughness" where the
+  // model has one (cook-torrance); its range is checked against the model.
+  if (scan.pr.state == FieldScan::broken)
+    warnings.add(at(mtl_path, scan.pr.line) + who + "Pr " + scan.pr.problem + "; ignored");
+  else if (scan.pr.state != FieldScan::missing)
+    m.params.push_back({"roughness", static_cast<float>(tm.roughness), false});
   return m;
 }
 

@@ -478,7 +478,7 @@ void read_shading(const Reader& r, const Node& n, SceneSpec& s) {
 }
 
 void read_material(const Reader& r, const Node& n, MaterialOverride& m) {
-  r.keys(n, {"ka", "kd", "ks", "shininess"});
+  r.keys(n, {"ka", "kd", "ks", "shininess", "params"});
   if (auto v = r.get(n, "ka")) m.has_ka = true, m.ka = r.color(*v);
   if (auto v = r.get(n, "kd")) m.has_kd = true, m.kd = r.color(*v);
   if (auto v = r.get(n, "ks")) m.has_ks = true, m.ks = r.color(*v);
@@ -486,6 +486,10 @@ void read_material(const Reader& r, const Node& n, MaterialOverride& m) {
     m.has_shininess = true;
     m.shininess = r.number(*v);
     r.check(*v, shininess_problem(m.shininess));
+  }
+  if (auto v = r.get(n, "params")) {  // the illumination model's own: checked against it in resolve_scene
+    if (!v->j->is_object()) r.fail(*v, std::string("must be an object {\"NAME\": value}, got ") + v->j->type_name());
+    for (const auto& item : v->j->items()) set_material_param(m.params, {item.key(), r.number(*r.get(*v, item.key())), true});
   }
 }
 
@@ -792,6 +796,7 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   if (m.has_kd) base.material.has_kd = true, base.material.kd = m.kd;
   if (m.has_ks) base.material.has_ks = true, base.material.ks = m.ks;
   if (m.has_shininess) base.material.has_shininess = true, base.material.shininess = m.shininess;
+  for (const MaterialParam& p : m.params) set_material_param(base.material.params, p);
 }
 
 glm::vec3 parse_vec3(const std::string& text, const std::string& what) { return parse_vec3_view(text, what); }
@@ -980,6 +985,11 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
     for (auto [name, value] : {std::pair{"ka", m.ka}, std::pair{"kd", m.kd}, std::pair{"ks", m.ks}})
       if (auto p = color_problem(value); !p.empty()) throw UsageError(which + name + " " + p);
     if (auto p = shininess_problem(m.shininess); !p.empty()) throw UsageError(which + "shininess " + p);
+    try {
+      model_param_values(*find_illumination_model(st.lighting), m.params);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(which + e.what());
+    }
   }
 
   // The frame's color, depth and coverage, plus the mesh arrays, against the memory budget.

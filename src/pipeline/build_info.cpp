@@ -1,6 +1,6 @@
 #include "pipeline/build_info.h"
 
-#include "illumination/shade_kernel.h"
+#include "shadelab/cpu_dispatch.h"
 
 namespace shadelab::build_info {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
+#include "shadelab/cpu_dispatch.h"
 
 // The lane helpers below pass vector values; they are always inlined, so the
 // ABI note about vector arguments without AVX does not apply.

@@ -8,11 +8,12 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "illumination/registry.h"
+#include "illumination/lights.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
+#include "shadelab/illumination.h"
 #include "shadelab/render.h"
 
 namespace shadelab {
@@ -21,12 +22,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-ShadeMaterial fold_terms(const Material& m, const Terms& terms, glm::vec3 ambient) {
+ShadeMaterial fold_terms(const Material& m, const Terms& terms, glm::vec3 ambient, const IlluminationModel& model) {
   ShadeMaterial s;
   s.ambient = terms.ambient ? m.ka * ambient : glm::vec3(0.0f);  // k_a I_a
   s.kd = terms.diffuse ? m.kd : glm::vec3(0.0f);
   s.ks = terms.specular ? m.ks : glm::vec3(0.0f);
   s.m = m.shininess;
+  s.params = model_param_values(model, m.params);
   return s;
 }
 
@@ -38,7 +40,7 @@ void validate(const RenderSettings& s, const Scene& scene) {
   if (s.threads < 0 || s.threads > kMaxThreads)
     throw std::invalid_argument("threads must be in [0, " + std::to_string(kMaxThreads) + "] (0 = all)");
   if (s.tile_size < 4 || s.tile_size > 1024) throw std::invalid_argument("tile size must be in [4, 1024]");
-  if (!find_illumination(s.lighting)) throw std::invalid_argument("unknown illumination model '" + s.lighting + "'");
+  if (!find_illumination_model(s.lighting)) throw std::invalid_argument("unknown illumination model '" + s.lighting + "'");
   const Mesh& m = scene.mesh;
   if (m.normals.size() != m.positions.size())
     throw std::invalid_argument("mesh has " + std::to_string(m.normals.size()) + " normals for " +
@@ -80,12 +82,12 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   frame.resize(settings.width, settings.height);
 
   // Lighting environment: world space, local viewer at the eye.
-  const IlluminationEntry* model = find_illumination(settings.lighting);
+  const IlluminationModel* model = find_illumination_model(settings.lighting);
   env.eye = scene.camera.eye;
   prepare_lights(scene.lights, env.lights);
   materials.clear();
-  for (const Material& m : mesh.materials) materials.push_back(fold_terms(m, settings.terms, scene.ambient));
-  if (materials.empty()) materials.push_back(fold_terms(Material{}, settings.terms, scene.ambient));
+  for (const Material& m : mesh.materials) materials.push_back(fold_terms(m, settings.terms, scene.ambient, *model));
+  if (materials.empty()) materials.push_back(fold_terms(Material{}, settings.terms, scene.ambient, *model));
 
   // 1. vertices
   auto t0 = Clock::now();

@@ -12,7 +12,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
+#include "shadelab/cpu_dispatch.h"
 #include "pipeline/clipper.h"
 
 // The lane helpers pass vector values; they are always inlined, so the ABI

@@ -9,7 +9,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
-#include "illumination/shade_kernel.h"
+#include "shadelab/shade_kernel.h"
 #include "pipeline/aligned_vector.h"
 #include "pipeline/viewport.h"
 #include "shadelab/mesh.h"

@@ -1,0 +1,117 @@
+// Illumination models from shared objects: load_illumination_plugin and the
+// CLI's global --plugin flag, with the example's Minnaert plugin and two
+// that must be refused (another shadelab version; not a plugin at all).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_shell.h"
+#include "registered_models.h"
+#include "scratch.h"
+#include "shadelab/error.h"
+#include "shadelab/illumination.h"
+
+using namespace shadelab;
+using shadelab::testing::run_shell;
+
+namespace {
+
+std::string load_error(const char* path) {
+  try {
+    load_illumination_plugin(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string tmp_png(const char* name) {
+  return (std::filesystem::temp_directory_path() / (std::string("shadelab-plugin-") + name + ".png")).string();
+}
+
+}  // namespace
+
+TEST(Plugins, ExampleRegistersMinnaertWithItsParameter) {
+  shadelab::testing::models_under_test();  // loads the plugin once
+  const IlluminationModel* m = find_illumination_model("minnaert");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->info.origin, SHADELAB_TEST_PLUGIN);
+  ASSERT_EQ(m->info.params.size(), 1u);
+  EXPECT_EQ(m->info.params[0].name, "k");
+  EXPECT_EQ(m->info.params[0].default_value, 1.5f);
+  // Loading it again would register the name twice.
+  EXPECT_NE(load_error(SHADELAB_TEST_PLUGIN).find("'minnaert', but that name is already taken"), std::string::npos);
+}
+
+TEST(Plugins, AnotherVersionIsRefusedAndRegistersNothing) {
+  const std::string e = load_error(SHADELAB_TEST_PLUGIN_OTHER_VERSION);
+  EXPECT_NE(e.find("built against shadelab 0.0.0-other, but this is shadelab " SHADELAB_VERSION), std::string::npos) << e;
+  EXPECT_FALSE(has_illumination_model("other-version"));
+}
+
+TEST(Plugins, NotAPluginAndMissingFilesAreRefused) {
+  EXPECT_NE(load_error(SHADELAB_TEST_NOT_A_PLUGIN).find("not a shadelab plugin"), std::string::npos);
+  EXPECT_NE(load_error("/nonexistent/libnothing.so").find("cannot load plugin"), std::string::npos);
+}
+
+TEST(Plugins, CliRendersWithAPluginModelAndItsParameter) {
+  const std::string plugin = std::string("--plugin ") + SHADELAB_TEST_PLUGIN;
+  const std::string out = tmp_png("minnaert");
+  auto r = run_shell(plugin + " render --lighting minnaert --param k=1.8 --size 32x24 -o " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
+  r = run_shell(plugin + " models");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("minnaert  [" SHADELAB_TEST_PLUGIN "]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--param k=1.5  range [1, 4]"), std::string::npos) << r.out;
+}
+
+TEST(Plugins, CliNeverLoadsAPluginImplicitly) {
+  const auto r = run_shell("render --lighting minnaert --size 16x16 -o " + tmp_png("implicit"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown --lighting 'minnaert'"), std::string::npos) << r.out;
+}
+
+TEST(Plugins, CliRefusesAnotherVersionWithExitCode3) {
+  const auto r = run_shell(std::string("--plugin ") + SHADELAB_TEST_PLUGIN_OTHER_VERSION + " models");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("built against shadelab 0.0.0-other"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rebuild the plugin"), std::string::npos) << r.out;
+}
+
+TEST(Plugins, CliPluginAfterTheSubcommandIsAnUnknownFlag) {
+  const auto r = run_shell(std::string("models --plugin ") + SHADELAB_TEST_PLUGIN);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST(Params, CliUnknownParameterIsAUsageErrorWithASuggestion) {
+  auto r = run_shell("render --lighting cook-torrance --param rougness=0.3 --size 16x16 -o " + tmp_png("p1"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("has no parameter 'rougness'; did you mean 'roughness'?"), std::string::npos) << r.out;
+  r = run_shell("render --param roughness=0.3 --size 16x16 -o " + tmp_png("p2"));  // blinn-phong has none
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("(it has none)"), std::string::npos) << r.out;
+}
+
+TEST(Params, CliOutOfRangeNamesTheParameterAndRange) {
+  auto r = run_shell("render --lighting oren-nayar --param sigma=2 --size 16x16 -o " + tmp_png("p3"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("sigma = 2 is out of range [0, 1.5708]"), std::string::npos) << r.out;
+  r = run_shell("render --lighting cook-torrance --param roughness=abc --size 16x16 -o " + tmp_png("p4"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = run_shell("render --lighting cook-torrance --param roughness --size 16x16 -o " + tmp_png("p5"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("must be NAME=VALUE"), std::string::npos) << r.out;
+}
+
+TEST(Params, ParameterChangesTheImage) {
+  const std::string a = tmp_png("rough1"), b = tmp_png("rough2");
+  auto r1 = run_shell("render --lighting cook-torrance --param roughness=0.2 --size 48x36 -o " + a);
+  auto r2 = run_shell("render --lighting cook-torrance --param roughness=0.8 --size 48x36 -o " + b);
+  ASSERT_EQ(r1.code, 0) << r1.out;
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_NE(shadelab::testing::read_file(a), shadelab::testing::read_file(b));
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}

@@ -988,7 +988,7 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
     try {
       model_param_values(*find_illumination_model(st.lighting), m.params);
     } catch (const std::invalid_argument& e) {
-      throw UsageError(which + e.what());
+      throw UsageError("material '" + m.name + "': " + e.what());
     }
   }
 

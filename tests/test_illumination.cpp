@@ -24,7 +24,9 @@ vec3 shade_one(const char* model, vec3 p, vec3 n, vec3 eye, const ShadeMaterial&
   b.nx[0] = n.x, b.ny[0] = n.y, b.nz[0] = n.z;
   const IlluminationModel* e = find_illumination_model(model);
   EXPECT_NE(e, nullptr);
-  e->shade(env, mat, b, 1);
+  ShadeMaterial with_defaults = mat;
+  with_defaults.params = model_param_values(*e, {});  // the model's declared defaults
+  e->shade(env, with_defaults, b, 1);
   return {b.r[0], b.g[0], b.b[0]};
 }
 

@@ -39,8 +39,13 @@ TEST(Plugins, ExampleRegistersMinnaertWithItsParameter) {
   ASSERT_EQ(m->info.params.size(), 1u);
   EXPECT_EQ(m->info.params[0].name, "k");
   EXPECT_EQ(m->info.params[0].default_value, 1.5f);
-  // Loading it again would register the name twice.
-  EXPECT_NE(load_error(SHADELAB_TEST_PLUGIN).find("'minnaert', but that name is already taken"), std::string::npos);
+  EXPECT_NE(load_error(SHADELAB_TEST_PLUGIN).find("this plugin is already loaded"), std::string::npos);
+  // A copy is another file to the loader, but its model's name is taken.
+  const auto copy = std::filesystem::temp_directory_path() / "shadelab-minnaert-copy.so";
+  std::filesystem::copy_file(SHADELAB_TEST_PLUGIN, copy, std::filesystem::copy_options::overwrite_existing);
+  EXPECT_NE(load_error(copy.c_str()).find("registers the illumination model 'minnaert', but that name is already taken"),
+            std::string::npos);
+  std::filesystem::remove(copy);
 }
 
 TEST(Plugins, AnotherVersionIsRefusedAndRegistersNothing) {

@@ -15,6 +15,10 @@
 namespace shadelab {
 
 void load_illumination_plugin(const char* path) {
+  if (void* loaded = dlopen(path, RTLD_NOW | RTLD_NOLOAD)) {  // its initializers would not run again
+    dlclose(loaded);
+    throw InputError(path, 0, "this plugin is already loaded");
+  }
   std::vector<StagedModel> staged;
   begin_staging(staged);
   void* handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);

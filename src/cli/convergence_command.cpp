@@ -7,9 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/scene_flags.h"
 #include "core/strict_parse.h"
 #include "shadelab/convergence.h"
 #include "shadelab/error.h"
+#include "shadelab/illumination.h"
 #include "shadelab/scene_file.h"
 
 namespace shadelab::cli {
@@ -17,6 +19,7 @@ namespace {
 
 struct Args {
   std::string shape = "sphere:0,0,0,1", levels = "8,16,32,64,128,256", size = "400x300", lighting = "blinn-phong", format = "markdown";
+  std::vector<std::string> params;  // --param NAME=VALUE
   int threads = 0;
 };
 
@@ -32,6 +35,14 @@ int run(const Args& a) {
   const glm::ivec2 wh = parse_size(a.size);
   rs.width = wh.x, rs.height = wh.y, rs.lighting = a.lighting, rs.threads = a.threads;
   Scene scene = reference_scene();
+  for (const std::string& p : a.params) set_material_param(scene.mesh.materials[0].params, parse_param_flag(p));
+  if (const IlluminationModel* model = find_illumination_model(rs.lighting)) {
+    try {
+      model_param_values(*model, scene.mesh.materials[0].params);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
   const auto rows = measure_convergence(shape, levels, scene, rs);
   if (a.format == "json") {
     nlohmann::json j = nlohmann::json::array();
@@ -70,6 +81,7 @@ void add_convergence_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--levels", a->levels, "tessellation levels (segments)")->capture_default_str();
   cmd->add_option("--size", a->size, "image WxH")->capture_default_str();
   cmd->add_option("--lighting", a->lighting, "illumination model")->capture_default_str();
+  cmd->add_option("--param", a->params, kParamFlagHelp);
   cmd->add_option("--format", a->format, "markdown | csv | json")->capture_default_str();
   cmd->add_option("--threads", a->threads, "worker threads (default: all)");
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });

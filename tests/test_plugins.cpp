@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "cli_shell.h"
 #include "registered_models.h"
 #include "scratch.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
+#include "shadelab/limits.h"
+#include "shadelab/scene_file.h"
 
 using namespace shadelab;
 using shadelab::testing::run_shell;
@@ -119,4 +122,46 @@ TEST(Params, ParameterChangesTheImage) {
   EXPECT_NE(shadelab::testing::read_file(a), shadelab::testing::read_file(b));
   std::filesystem::remove(a);
   std::filesystem::remove(b);
+}
+
+// Scene JSON "material": {"params": ...} and MTL's Pr reach the material;
+// the scene's names are checked against the model in use.
+class ParamSources : public shadelab::testing::ScratchDirTest {};
+
+TEST_F(ParamSources, SceneJsonParamsAreCheckedAgainstTheModel) {
+  SceneSpec spec = parse_scene_json_text(
+      R"({"shading": {"lighting": "cook-torrance"}, "material": {"params": {"roughness": 0.2}}})", "s.json");
+  ResolvedScene rs = resolve_scene(spec, RenderSettings{}, Limits{});
+  ASSERT_EQ(rs.scene.mesh.materials[0].params.size(), 1u);
+  EXPECT_EQ(rs.scene.mesh.materials[0].params[0].name, "roughness");
+  EXPECT_EQ(rs.scene.mesh.materials[0].params[0].value, 0.2f);
+  spec = parse_scene_json_text(R"({"shading": {"lighting": "cook-torrance"}, "material": {"params": {"roughnes": 0.2}}})",
+                               "s.json");
+  try {
+    resolve_scene(spec, RenderSettings{}, Limits{});
+    FAIL() << "an unknown scene parameter was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'roughness'?"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_scene_json_text(R"({"material": {"params": {"roughness": "x"}}})", "s.json"), InputError);
+  EXPECT_THROW(parse_scene_json_text(R"({"material": {"params": [0.2]}})", "s.json"), InputError);
+}
+
+TEST_F(ParamSources, MtlPrIsRoughnessWhereTheModelHasOne) {
+  {
+    std::ofstream(p("m.obj")) << "mtllib m.mtl\nusemtl shiny\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    std::ofstream(p("m.mtl")) << "newmtl shiny\nKd 0.5 0.5 0.5\nPr 0.25\n";
+  }
+  SceneSpec spec;
+  spec.model = p("m.obj");
+  spec.lighting = "cook-torrance";
+  ResolvedScene rs = resolve_scene(spec, RenderSettings{}, Limits{});
+  const Material& m = rs.scene.mesh.materials.at(0);
+  ASSERT_EQ(m.params.size(), 1u);
+  EXPECT_EQ(m.params[0].name, "roughness");
+  EXPECT_EQ(m.params[0].value, 0.25f);
+  EXPECT_FALSE(m.params[0].strict);
+  EXPECT_EQ(model_param_values(*find_illumination_model("cook-torrance"), m.params).value[0], 0.25f);
+  spec.lighting = "blinn-phong";  // no roughness: Pr is ignored, not an error
+  EXPECT_NO_THROW(resolve_scene(spec, RenderSettings{}, Limits{}));
 }

@@ -22,6 +22,7 @@ add_library(shadelab_core
   compare/diff.cpp
   compare/convergence.cpp
   compare/bench_sweep.cpp
+  compare/bench_merge.cpp
   compare/svg_chart.cpp
   compare/contact_sheet.cpp
   study/studies.cpp

@@ -31,6 +31,17 @@ struct BenchShape {
 // analytic spec as parse_shape reads it. Throws UsageError.
 BenchShape bench_shape(const std::string& text, const std::vector<int>& levels);
 
+// One shard of a sweep, "K/N": the points whose index in the canonical order
+// (bench_points) is K-1 modulo N. 1/1 is the whole sweep.
+struct BenchShard {
+  int index = 1;  // K, 1-based
+  int count = 1;  // N
+  bool contains(std::size_t point) const { return point % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1); }
+  bool whole() const { return count == 1; }
+};
+// "K/N" with 1 <= K <= N; throws UsageError naming what is wrong.
+BenchShard parse_bench_shard(const std::string& text);
+
 struct BenchConfig {
   std::string preset;
   std::vector<BenchShape> shapes;
@@ -44,6 +55,7 @@ struct BenchConfig {
   // The specular highlight region: pixels where the truth rendered with the
   // specular term alone exceeds this in some channel.
   double highlight_threshold = 0.1;
+  BenchShard shard;  // run only these points (the outputs hold only them)
 };
 
 // quick (CI: ~10 s on 2 cores), default, full, docs (the figures of docs/).
@@ -59,6 +71,8 @@ std::vector<Light> bench_rig(const std::string& name, glm::vec3 center = glm::ve
 std::vector<std::string> bench_rig_names();
 
 struct BenchRow {
+  std::size_t point = 0;  // index in the canonical order of the whole sweep (bench_points)
+  std::string host, cpu;  // the machine that timed it (gethostname, /proc/cpuinfo "model name")
   std::string shape, shape_spec, rig;
   int level = 0;  // 0 for OBJ models
   Shading mode = Shading::phong;
@@ -81,13 +95,30 @@ struct BenchProgress {
 };
 using BenchProgressFn = std::function<void(const BenchProgress&)>;
 
-// Number of grid points `config` describes.
+// One grid point, in the canonical order run_bench measures them: shape,
+// size, rig, level, mode (the last varies fastest). The order depends only on
+// the config, so every machine numbers the points alike.
+struct BenchPoint {
+  std::size_t index = 0;
+  std::string shape, rig;
+  int level = 0;  // 0 for OBJ models
+  Shading mode = Shading::phong;
+  int width = 0, height = 0;
+};
+std::vector<BenchPoint> bench_points(const BenchConfig& config);
+// "sphere L16 phong 400x300 reference".
+std::string bench_point_text(const BenchPoint& point);
+
+// Number of grid points `config` describes (the whole sweep, every shard).
 std::size_t bench_point_count(const BenchConfig& config);
+// Number of them in config.shard.
+std::size_t bench_shard_point_count(const BenchConfig& config);
 // Runs the sweep. One Renderer is reused for every frame. Throws UsageError
 // for an empty grid or bad settings, InputError for an unreadable OBJ.
 std::vector<BenchRow> run_bench(const BenchConfig& config, const BenchProgressFn& progress = {});
 
 struct MachineInfo {
+  std::string host;        // gethostname()
   std::string cpu;         // /proc/cpuinfo "model name"
   int cores = 0;           // hardware threads
   int threads = 0;         // threads the renderer used
@@ -121,10 +152,20 @@ std::vector<EqualError> equal_error(const std::vector<BenchRow>& rows, const std
 inline constexpr const char* kBenchCsvHeader =
     "shape,mode,triangles,width,height,ms_median,ms_min,ms_max,rmse,max_abs,psnr_db,"
     "level,rig,lights,threads,frames,ms_vertex,ms_setup,ms_raster,ms_shade,covered_pixels,pixels_shaded,fragments,"
-    "triangles_setup,mae,highlight_rmse,highlight_max_abs,highlight_pixels,compared_pixels,coverage_mismatch,shape_spec";
+    "triangles_setup,mae,highlight_rmse,highlight_max_abs,highlight_pixels,compared_pixels,coverage_mismatch,shape_spec,"
+    "point,host,cpu";
 std::string bench_csv(const std::vector<BenchRow>& rows);
+
+// Where merged results came from (bench_json's "merge" section).
+struct BenchMergeInfo {
+  std::vector<std::string> sources;     // the shard folders, in the order given
+  std::vector<BenchShard> shards;       // the shard each one ran
+  std::vector<MachineInfo> machines;    // the machine each one ran on
+  std::vector<std::size_t> missing;     // points of the sweep no shard holds
+};
 std::string bench_json(const BenchConfig& config, const std::vector<BenchRow>& rows, const MachineInfo& machine,
-                       const std::vector<EqualError>& equal, const std::string& command);
+                       const std::vector<EqualError>& equal, const std::string& command,
+                       const BenchMergeInfo* merge = nullptr);
 
 // The charts of one (shape, size, rig): RMSE against median frame time (with
 // the Pareto front), RMSE against triangles, time against triangles, and the
@@ -139,6 +180,32 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
 // of every other combination under DIR/charts/. Returns the files written.
 std::vector<std::string> write_bench_outputs(const std::string& dir, const BenchConfig& config,
                                              const std::vector<BenchRow>& rows, const MachineInfo& machine,
-                                             double target_rmse, const std::string& command);
+                                             double target_rmse, const std::string& command,
+                                             const BenchMergeInfo* merge = nullptr);
+
+// ---------------------------------------------------------------------------
+// Sweeps over several machines: each runs `bench --shard K/N`, then `bench
+// merge` joins their folders (src/compare/bench_merge.cpp).
+
+// One finished run, read back from DIR/results.json.
+struct BenchRun {
+  std::string dir;
+  BenchConfig config;
+  BenchShard shard;
+  MachineInfo machine;
+  std::vector<BenchRow> rows;
+};
+// Throws InputError (file, what is wrong) for a missing or malformed file.
+BenchRun read_bench_run(const std::string& dir);
+
+struct BenchMerged {
+  BenchConfig config;          // the shared config, shard 1/1
+  std::vector<BenchRow> rows;  // in point order
+  BenchMergeInfo info;
+};
+// Joins runs of one sweep. Throws InputError when their configs differ (the
+// first differing setting named) or when two runs hold the same point;
+// points no run holds are listed in info.missing.
+BenchMerged merge_bench_runs(const std::vector<BenchRun>& runs);
 
 }  // namespace shadelab

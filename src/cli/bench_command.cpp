@@ -11,6 +11,7 @@
 #include <iostream>
 #include <iterator>
 #include <filesystem>
+#include <set>
 
 #include <CLI/CLI.hpp>
 
@@ -25,7 +26,7 @@ namespace shadelab::cli {
 namespace {
 
 struct Args {
-  std::string preset, out, chart, shapes, levels, modes, sizes, rigs, lighting;
+  std::string preset, out, chart, shapes, levels, modes, sizes, rigs, lighting, shard;
   std::vector<std::string> models;
   bool quick = false, quiet = false;
   int threads = 0;
@@ -80,6 +81,7 @@ std::string command_line() {
 }
 
 int run(const Args& a) {
+  if (a.out.empty()) throw UsageError("bench: --out DIR is required");
   if (a.quick && !a.preset.empty() && a.preset != "quick")
     throw UsageError("--quick is --preset quick; it cannot be combined with --preset " + a.preset);
   BenchConfig c = bench_preset(a.quick ? "quick" : a.preset.empty() ? "default" : a.preset);
@@ -130,6 +132,7 @@ int run(const Args& a) {
     if (!has_illumination_model(a.lighting)) throw UsageError("unknown --lighting '" + a.lighting + "'");
     c.lighting = a.lighting;
   }
+  if (!a.shard.empty()) c.shard = parse_bench_shard(a.shard);
   if (a.frames) c.frames = *a.frames;
   if (a.warmup) c.warmup = *a.warmup;
   if (a.highlight_threshold) c.highlight_threshold = *a.highlight_threshold;
@@ -145,9 +148,10 @@ int run(const Args& a) {
 
   const MachineInfo machine = machine_info();
   const bool tty = isatty(STDERR_FILENO);
-  const std::size_t total = bench_point_count(c);
+  const std::size_t total = bench_shard_point_count(c);
   if (!a.quiet)
-    std::cerr << "shadelab bench: " << total << " points (" << c.warmup << " warm-up + " << c.frames << " timed frames each), preset "
+    std::cerr << "shadelab bench: " << total << " points"
+              << (c.shard.whole() ? std::string() : " (shard " + a.shard + " of " + std::to_string(bench_point_count(c)) + ")") << " (" << c.warmup << " warm-up + " << c.frames << " timed frames each), preset "
               << c.preset << "\n";
   auto progress = [&](const BenchProgress& p) {
     if (a.quiet) return;
@@ -197,6 +201,59 @@ int run(const Args& a) {
   return kExitOk;
 }
 
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  double target_rmse = 0.001;
+  bool allow_missing = false;
+};
+
+int run_merge(const MergeArgs& a) {
+  std::vector<BenchRun> runs;
+  for (const std::string& d : a.dirs) runs.push_back(read_bench_run(d));
+  const BenchMerged m = merge_bench_runs(runs);
+  if (!(a.target_rmse > 0) || !std::isfinite(a.target_rmse)) throw UsageError("--target-rmse must be > 0");
+  if (!m.info.missing.empty()) {
+    const std::vector<BenchPoint> points = bench_points(m.config);
+    std::string list;
+    for (std::size_t i = 0; i < m.info.missing.size() && i < 10; ++i)
+      list += "\n  point " + std::to_string(m.info.missing[i]) + ": " + bench_point_text(points[m.info.missing[i]]);
+    if (m.info.missing.size() > 10) list += "\n  ... and " + std::to_string(m.info.missing.size() - 10) + " more";
+    const std::string text = std::to_string(m.info.missing.size()) + " of the sweep's " + std::to_string(points.size()) +
+                             " points are in none of the folders (a shard missing or unfinished?):" + list;
+    if (!a.allow_missing) {
+      std::cerr << "shadelab: error: " << text << "\nnothing written; --allow-missing merges what there is\n";
+      return kExitFailure;
+    }
+    warn(text);
+  }
+  std::set<std::string> machines;
+  for (const BenchRow& r : m.rows) machines.insert(r.host + " (" + r.cpu + ")");
+  const std::vector<std::string> files =
+      write_bench_outputs(a.out, m.config, m.rows, m.info.machines.front(), a.target_rmse, command_line(), &m.info);
+  std::printf("merged %zu folders: %zu of %zu points, timed on %zu machine%s\n", a.dirs.size(), m.rows.size(),
+              bench_point_count(m.config), machines.size(), machines.size() == 1 ? "" : "s");
+  for (const std::string& name : machines) std::printf("  %s\n", name.c_str());
+  std::printf("wrote %s/results.csv, results.json and %zu charts\n", a.out.c_str(), files.size() - 2);
+  return kExitOk;
+}
+
+void add_merge_command(CLI::App& bench, int& exit_code) {
+  auto a = std::make_shared<MergeArgs>();
+  CLI::App* cmd = bench.add_subcommand("merge", "Join the output folders of `bench --shard K/N` runs into one sweep: CSV, JSON, charts");
+  cmd->footer(std::string("Reads DIR/results.json of each folder (results.csv is a flat copy of it). The folders must be shards of one\n"
+                          "sweep (the same grid, frames, threads and lighting) and hold each point once: otherwise exit 3 naming the\n"
+                          "folder and the point. Points no folder holds are listed and the merge fails (exit 1, nothing written)\n"
+                          "unless --allow-missing. Charts mark the points timed on each machine (host name and CPU model).\n"
+                          "docs/sweeps.md fans a sweep out with GNU parallel and with a Slurm job array.\n") +
+              kExitCodesHelp);
+  cmd->add_option("dirs", a->dirs, "output folders of bench --shard runs")->required();
+  cmd->add_option("-o,--out", a->out, "output directory of the merged sweep")->required();
+  cmd->add_option("--target-rmse", a->target_rmse, "the equal-error level the charts use")->capture_default_str();
+  cmd->add_flag("--allow-missing", a->allow_missing, "merge even if some points are in no folder (listed in results.json)");
+  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run_merge(*a); }); });
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, int& exit_code) {
@@ -211,11 +268,15 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                           "highlight_error_vs_triangles (and DIR/charts/ for every other shape, size and rig). Error is against the\n"
                           "ray-cast analytic shape (OBJ models: time only). Progress goes to stderr (one line per point, or one\n"
                           "updating line on a terminal). Presets: quick (sphere+torus, levels 8..512, 320x240, ~10 s), default\n"
-                          "(levels 8..1024, 400x300+800x600, rigs reference+three), full (+1920x1080, +area rig), docs.\n") +
+                          "(levels 8..1024, 400x300+800x600, rigs reference+three), full (+1920x1080, +area rig), docs.\n"
+                          "Over several machines: each runs --shard K/N (rows record host and CPU), then\n"
+                          "`shadelab bench merge DIR... --out DIR` joins them (docs/sweeps.md).\n") +
               kExitCodesHelp);
   cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
   cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
-  cmd->add_option("-o,--out", a->out, "output directory")->required();
+  cmd->add_option("-o,--out", a->out, "output directory (required)");
+  cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the points whose index is K-1 mod N; "
+                                       "join the folders with `bench merge`");
   cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");
   cmd->add_option("--model", a->models, "also time an OBJ model (repeatable; no analytic truth, so no error)");
   cmd->add_option("--shapes", a->shapes, "analytic shapes: sphere,torus or specs like sphere:0,0,0,1 ('none': models only)");
@@ -231,7 +292,12 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--highlight-threshold", a->highlight_threshold,
                   "highlight region: truth's specular-only value above this (default 0.1)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  add_merge_command(*cmd, exit_code);
+  cmd->callback([a, cmd, &exit_code] {
+    for (const CLI::App* sub : cmd->get_subcommands())
+      if (sub->parsed()) return;  // `bench merge`: its own callback ran
+    exit_code = guarded([&] { return run(*a); });
+  });
 }
 
 }  // namespace shadelab::cli

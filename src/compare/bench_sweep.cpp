@@ -3,6 +3,7 @@
 #include "shadelab/bench.h"
 
 #include <sys/utsname.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -116,6 +117,17 @@ std::string read_first_line_with(const char* path, const char* key) {
   return "";
 }
 
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "unknown";
+  return buf;
+}
+
+std::string cpu_model() {
+  const std::string cpu = read_first_line_with("/proc/cpuinfo", "model name");
+  return cpu.empty() ? "unknown" : cpu;
+}
+
 Image to_image(const Frame& f) {
   Image im;
   im.width = f.width, im.height = f.height, im.rgb = f.color;
@@ -199,15 +211,54 @@ std::vector<Light> bench_rig(const std::string& name, glm::vec3 c, float r) {
 // ---------------------------------------------------------------------------
 // The sweep
 
+BenchShard parse_bench_shard(const std::string& text) {
+  const std::string usage = "--shard '" + text + "': expected K/N with whole numbers 1 <= K <= N (e.g. 2/4)";
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw UsageError(usage);
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos) throw UsageError(usage);
+    return std::stoi(part);
+  };
+  BenchShard s;
+  s.index = number(text.substr(0, slash));
+  s.count = number(text.substr(slash + 1));
+  if (s.count < 1) throw UsageError("--shard '" + text + "': N must be at least 1");
+  if (s.index < 1 || s.index > s.count)
+    throw UsageError("--shard '" + text + "': K must be in 1.." + std::to_string(s.count) + " (shards are numbered from 1)");
+  return s;
+}
+
+std::vector<BenchPoint> bench_points(const BenchConfig& c) {
+  std::vector<BenchPoint> out;
+  for (const BenchShape& shape : c.shapes)
+    for (glm::ivec2 size : c.sizes)
+      for (const std::string& rig : c.rigs)
+        for (int level : shape.analytic ? shape.levels : std::vector<int>{0})
+          for (Shading mode : c.modes) out.push_back(BenchPoint{out.size(), shape.name, rig, level, mode, size.x, size.y});
+  return out;
+}
+
 std::size_t bench_point_count(const BenchConfig& c) {
   std::size_t levels = 0;
   for (const BenchShape& s : c.shapes) levels += s.analytic ? s.levels.size() : 1;
   return levels * c.modes.size() * c.sizes.size() * c.rigs.size();
 }
 
+std::size_t bench_shard_point_count(const BenchConfig& c) {
+  const std::size_t all = bench_point_count(c);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < all; ++i) n += c.shard.contains(i);
+  return n;
+}
+
 std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& progress) {
-  const std::size_t total = bench_point_count(c);
-  if (total == 0) throw UsageError("bench: the grid is empty (no shape, level, mode, size or rig)");
+  if (c.shard.count < 1 || c.shard.index < 1 || c.shard.index > c.shard.count)
+    throw UsageError("bench: the shard must be K/N with 1 <= K <= N");
+  if (bench_point_count(c) == 0) throw UsageError("bench: the grid is empty (no shape, level, mode, size or rig)");
+  const std::size_t total = bench_shard_point_count(c);
+  if (total == 0)
+    throw UsageError("bench: shard " + std::to_string(c.shard.index) + "/" + std::to_string(c.shard.count) + " holds no point (the sweep has only " +
+                     std::to_string(bench_point_count(c)) + ")");
   if (c.frames < 1 || c.frames > 1000) throw UsageError("bench: --frames must be in [1, 1000]");
   if (c.warmup < 0 || c.warmup > 100) throw UsageError("bench: --warmup must be in [0, 100]");
   for (const std::string& rig : c.rigs) (void)bench_rig(rig);
@@ -226,10 +277,22 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
   base.threads = c.threads;
   Renderer renderer(base);
   Frame truth, spec_truth;
+  const std::string host = host_name(), cpu = cpu_model();
+  // Points are numbered in bench_points' order; a shard skips the others, and
+  // the truth or the mesh of a group none of its points needs.
+  const std::size_t per_level = c.modes.size();
+  std::size_t point = 0;
 
   for (const BenchShape& shape : c.shapes)
     for (glm::ivec2 size : c.sizes)
       for (const std::string& rig : c.rigs) {
+        const std::size_t group = (shape.analytic ? shape.levels.size() : 1) * per_level;
+        bool needed = false;
+        for (std::size_t i = point; i < point + group; ++i) needed |= c.shard.contains(i);
+        if (!needed) {
+          point += group;
+          continue;
+        }
         RenderSettings rs = base;
         rs.width = size.x, rs.height = size.y;
         Scene scene;
@@ -261,12 +324,20 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
         }
         const std::vector<int> levels = shape.analytic ? shape.levels : std::vector<int>{0};
         for (int level : levels) {
+          bool level_needed = false;
+          for (std::size_t i = point; i < point + per_level; ++i) level_needed |= c.shard.contains(i);
+          if (!level_needed) {
+            point += per_level;
+            continue;
+          }
           if (shape.analytic) {
             std::vector<Material> materials = scene.mesh.materials;
             scene.mesh = tessellate(shape.shape, level);
             scene.mesh.materials = std::move(materials);
           }
           for (Shading mode : c.modes) {
+            const std::size_t this_point = point++;
+            if (!c.shard.contains(this_point)) continue;
             RenderSettings ps = rs;
             ps.shading = mode;
             renderer.set_settings(ps);
@@ -283,6 +354,7 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
             }
             const RenderStats& st = renderer.stats();
             BenchRow r;
+            r.point = this_point, r.host = host, r.cpu = cpu;
             r.shape = shape.name, r.shape_spec = shape.spec, r.rig = rig, r.level = level, r.mode = mode;
             r.triangles = scene.mesh.triangle_count();
             r.width = size.x, r.height = size.y;
@@ -319,8 +391,8 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
 
 MachineInfo machine_info() {
   MachineInfo m;
-  m.cpu = read_first_line_with("/proc/cpuinfo", "model name");
-  if (m.cpu.empty()) m.cpu = "unknown";
+  m.host = host_name();
+  m.cpu = cpu_model();
   m.cores = static_cast<int>(std::thread::hardware_concurrency());
 #if defined(NDEBUG) && defined(__OPTIMIZE__)
   m.build_type = "Release (optimized, NDEBUG)";
@@ -441,23 +513,38 @@ std::string bench_csv(const std::vector<BenchRow>& rows) {
       << "," << r.rig << "," << r.lights << "," << r.threads << "," << r.frames << "," << d(r.ms_vertex) << "," << d(r.ms_setup) << ","
       << d(r.ms_raster) << "," << d(r.ms_shade) << "," << r.covered_pixels << "," << r.pixels_shaded << "," << r.fragments << ","
       << r.triangles_setup << "," << d(r.mae) << "," << d(r.highlight_rmse) << "," << d(r.highlight_max_abs) << ","
-      << r.highlight_pixels << "," << r.compared_pixels << "," << r.coverage_mismatch << "," << q(r.shape_spec) << "\n";
+      << r.highlight_pixels << "," << r.compared_pixels << "," << r.coverage_mismatch << "," << q(r.shape_spec)
+      << "," << r.point << "," << q(r.host) << "," << q(r.cpu) << "\n";
   return o.str();
 }
 
 namespace {
 nlohmann::json num_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json machine_json(const MachineInfo& m) {
+  return {{"host", m.host},         {"cpu", m.cpu}, {"cores", m.cores}, {"threads", m.threads}, {"build_type", m.build_type},
+          {"compiler", m.compiler}, {"isa", m.isa}, {"os", m.os},       {"loadavg_at_start", m.loadavg}};
+}
 }  // namespace
 
 std::string bench_json(const BenchConfig& c, const std::vector<BenchRow>& rows, const MachineInfo& m,
-                       const std::vector<EqualError>& equal, const std::string& command) {
+                       const std::vector<EqualError>& equal, const std::string& command, const BenchMergeInfo* merge) {
   using nlohmann::json;
   json j;
   j["tool"] = "shadelab bench";
   j["command"] = command;
   j["preset"] = c.preset;
-  j["machine"] = {{"cpu", m.cpu}, {"cores", m.cores}, {"threads", m.threads}, {"build_type", m.build_type},
-                  {"compiler", m.compiler}, {"isa", m.isa}, {"os", m.os}, {"loadavg_at_start", m.loadavg}};
+  j["machine"] = machine_json(m);
+  j["shard"] = {{"index", c.shard.index}, {"count", c.shard.count}, {"points_total", bench_point_count(c)},
+                {"points", rows.size()}, {"rule", "the points whose index in the sweep's canonical order is index-1 modulo count"}};
+  if (merge) {
+    json sources = json::array();
+    for (std::size_t i = 0; i < merge->sources.size(); ++i)
+      sources.push_back({{"dir", merge->sources[i]},
+                         {"shard", std::to_string(merge->shards[i].index) + "/" + std::to_string(merge->shards[i].count)},
+                         {"machine", machine_json(merge->machines[i])}});
+    j["merge"] = {{"sources", sources}, {"missing_points", merge->missing}};
+  }
   json shapes = json::array();
   for (const BenchShape& s : c.shapes)
     shapes.push_back({{"name", s.name}, {"spec", s.spec}, {"analytic", s.analytic}, {"levels", s.levels}});
@@ -491,7 +578,10 @@ std::string bench_json(const BenchConfig& c, const std::vector<BenchRow>& rows, 
   j["equal_error"] = eq;
   json jr = json::array();
   for (const BenchRow& r : rows)
-    jr.push_back({{"shape", r.shape},
+    jr.push_back({{"point", r.point},
+                  {"host", r.host},
+                  {"cpu", r.cpu},
+                  {"shape", r.shape},
                   {"shape_spec", r.shape_spec},
                   {"level", r.level},
                   {"mode", shading_name(r.mode)},
@@ -531,6 +621,13 @@ std::string bench_json(const BenchConfig& c, const std::vector<BenchRow>& rows, 
 
 namespace {
 
+// Who timed a row: "host (CPU model)".
+std::string machine_label(const BenchRow& r) {
+  return (r.host.empty() ? std::string("unknown host") : r.host) + " (" + (r.cpu.empty() ? std::string("unknown CPU") : r.cpu) + ")";
+}
+constexpr const char* kMachineColors[] = {"#000000", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+constexpr const char* kMachineMarkers[] = {"diamond", "square", "triangle", "circle"};
+
 std::string equal_error_sentence(const EqualError& e) {
   const EqualErrorMode* p = e.find(Shading::phong);
   const EqualErrorMode* g = e.find(Shading::gouraud);
@@ -561,11 +658,19 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
   std::set<Shading> present;
   for (const BenchRow* r : sel) present.insert(r->mode);
 
+  // Points timed on different machines (merged shards) get a marker per
+  // machine on top of the mode's curve, and a legend entry each.
+  std::vector<std::string> machines;
+  for (const BenchRow* r : sel)
+    if (std::find(machines.begin(), machines.end(), machine_label(*r)) == machines.end()) machines.push_back(machine_label(*r));
+  const bool several = machines.size() > 1;
+
   const std::string where = shape + ", " + size_text(size) + ", " + rig + " lights";
   const std::string timing = "median of " + std::to_string(frames) + " frames, " + std::to_string(threads) +
-                             (threads == 1 ? " thread" : " threads") + ", " + machine.cpu + ", " +
+                             (threads == 1 ? " thread" : " threads") + ", " +
+                             (several ? std::to_string(machines.size()) + " machines (marked)" : machine.cpu) + ", " +
                              (machine.build_type.rfind("Release", 0) == 0 ? "Release" : machine.build_type) +
-                             (machine.loadavg.empty() ? "" : ", load average " + machine.loadavg.substr(0, machine.loadavg.find(' ')));
+                             (machine.loadavg.empty() || several ? "" : ", load average " + machine.loadavg.substr(0, machine.loadavg.find(' ')));
   const EqualError* eq = nullptr;
   std::vector<EqualError> eqs;
   if (std::isfinite(target) && target > 0) {
@@ -582,6 +687,17 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
       s.name = shading_title(m), s.color = mode_color(m), s.marker = mode_marker(m), s.label_points = label;
       for (const BenchRow* r : sel)
         if (r->mode == m) s.points.push_back(ChartPoint{xf(*r), yf(*r), short_count(double(r->triangles))});
+      ch.series.push_back(s);
+    }
+    if (!several) return;
+    for (std::size_t i = 0; i < machines.size(); ++i) {
+      ChartSeries s;
+      s.name = "timed on " + machines[i];
+      s.color = kMachineColors[i % std::size(kMachineColors)];
+      s.marker = kMachineMarkers[i % std::size(kMachineMarkers)];
+      s.line = false;
+      for (const BenchRow* r : sel)
+        if (machine_label(*r) == machines[i]) s.points.push_back(ChartPoint{xf(*r), yf(*r), ""});
       ch.series.push_back(s);
     }
   };
@@ -660,11 +776,16 @@ Chart bench_chart(BenchChartKind kind, const std::vector<BenchRow>& rows, const 
       add_series([](const BenchRow& r) { return double(r.triangles); }, [](const BenchRow& r) { return r.highlight_rmse; }, false);
       break;
   }
+  if (several)
+    ch.notes.push_back("Timed on " + std::to_string(machines.size()) +
+                       " machines (merged shards): each point's marker says which; times from different machines are not "
+                       "directly comparable, errors are.");
   return ch;
 }
 
 std::vector<std::string> write_bench_outputs(const std::string& dir, const BenchConfig& config, const std::vector<BenchRow>& rows,
-                                             const MachineInfo& machine_in, double target, const std::string& command) {
+                                             const MachineInfo& machine_in, double target, const std::string& command,
+                                             const BenchMergeInfo* merge) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -682,7 +803,7 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
     targets.push_back(target);
   std::sort(targets.begin(), targets.end(), std::greater<>());
   put("results.csv", bench_csv(rows));
-  put("results.json", bench_json(config, rows, machine, equal_error(rows, targets), command));
+  put("results.json", bench_json(config, rows, machine, equal_error(rows, targets), command, merge));
 
   struct Kind {
     BenchChartKind kind;

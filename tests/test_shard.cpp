@@ -1,5 +1,6 @@
 // Sweeps over several machines: `bench --shard K/N` partitions the sweep's
-// points (every point in exactly one shard, the same on every run), and
+// points (every point in exactly one shard, the same on every run, the modes
+// of one level together), and
 // `bench merge` joins the shards' folders back into the unsharded sweep,
 // refusing overlaps and mismatched configs and marking each machine on the
 // charts. Errors are compared, never times.
@@ -26,7 +27,7 @@ using shadelab::testing::ShellRun;
 
 namespace {
 
-// 9 points: sphere at two levels and torus at one, three modes.
+// 9 points in 3 units (levels): sphere at two levels and torus at one, three modes.
 BenchConfig tiny_config() {
   BenchConfig c;
   c.preset = "test";
@@ -64,7 +65,7 @@ TEST(BenchShard, ParsesKOverNAndRejectsEverythingElse) {
   EXPECT_EQ(a.index, 2);
   EXPECT_EQ(a.count, 3);
   EXPECT_TRUE(parse_bench_shard("1/1").whole());
-  EXPECT_TRUE(a.contains(1) && a.contains(4) && !a.contains(0) && !a.contains(2));
+  EXPECT_TRUE(a.contains_unit(1) && a.contains_unit(4) && !a.contains_unit(0) && !a.contains_unit(2));
   for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "1/", "/2", "1/2/3", " 1/2", "-1/2", "1", "", "1.5/2", "99999999/99999999"})
     EXPECT_THROW(parse_bench_shard(bad), UsageError) << "'" << bad << "'";
 }
@@ -91,7 +92,7 @@ TEST(BenchShard, PointOrderIsTheSweepsAndCountsAgree) {
 TEST(BenchShard, ShardsPartitionTheSweepDeterministically) {
   BenchConfig whole = tiny_config();
   const std::vector<BenchRow> all = run_bench(whole);
-  for (int n : {1, 2, 3, 4, 9}) {
+  for (int n : {1, 2, 3}) {
     std::multiset<std::size_t> seen;
     std::size_t counted = 0;
     for (int k = 1; k <= n; ++k) {
@@ -101,7 +102,7 @@ TEST(BenchShard, ShardsPartitionTheSweepDeterministically) {
       EXPECT_EQ(rows.size(), bench_shard_point_count(c)) << k << "/" << n;
       counted += bench_shard_point_count(c);
       for (const BenchRow& r : rows) {
-        EXPECT_EQ(r.point % std::size_t(n), std::size_t(k - 1)) << k << "/" << n;
+        EXPECT_EQ((r.point / 3) % std::size_t(n), std::size_t(k - 1)) << k << "/" << n << ": a level's modes stay together";
         seen.insert(r.point);
         expect_same_point(r, all[r.point]);
       }
@@ -112,12 +113,12 @@ TEST(BenchShard, ShardsPartitionTheSweepDeterministically) {
   }
   // The same shard twice: the same points.
   BenchConfig c = tiny_config();
-  c.shard = BenchShard{2, 4};
+  c.shard = BenchShard{2, 3};
   const auto a = run_bench(c), b = run_bench(c);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) expect_same_point(a[i], b[i]);
-  // More shards than points: an empty shard is a usage error, not an empty file.
-  c.shard = BenchShard{10, 10};
+  // More shards than levels: an empty shard is a usage error, not an empty file.
+  c.shard = BenchShard{4, 4};
   EXPECT_THROW(run_bench(c), UsageError);
 }
 
@@ -144,7 +145,7 @@ TEST_F(ShardMerge, MergedShardsAreTheUnshardedSweep) {
   // A shard left out: its points are listed as missing.
   const BenchMerged partial = merge_bench_runs({runs[0], runs[2]});
   EXPECT_EQ(partial.rows.size(), 6u);
-  EXPECT_EQ(partial.info.missing, (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(partial.info.missing, (std::vector<std::size_t>{3, 4, 5}));
   // A shard twice, or shards of two different splits that overlap.
   EXPECT_THROW(merge_bench_runs({runs[0], runs[1], runs[1]}), InputError);
   BenchConfig half = tiny_config();
@@ -191,7 +192,7 @@ TEST_F(ShardCli, ShardsThenMergeMarkEachMachine) {
   ASSERT_EQ(merged["rows"].size(), 12u);
   for (std::size_t i = 0; i < 12; ++i) {
     EXPECT_EQ(merged["rows"][i]["point"], i);
-    EXPECT_EQ(merged["rows"][i]["host"], i % 3 == 1 ? "other-box" : here);
+    EXPECT_EQ(merged["rows"][i]["host"], (i / 3) % 3 == 1 ? "other-box" : here);
   }
   EXPECT_EQ(merged["shard"]["count"], 1);
   EXPECT_EQ(merged["merge"]["sources"].size(), 3u);
@@ -207,11 +208,11 @@ TEST_F(ShardCli, ShardsThenMergeMarkEachMachine) {
   // Missing shard: exit 1 and nothing written, unless --allow-missing.
   const ShellRun missing = run_shell("bench merge " + p("s1") + " " + p("s3") + " --out " + p("part"));
   EXPECT_EQ(missing.code, 1) << missing.out;
-  EXPECT_NE(missing.out.find("4 of the sweep's 12 points are in none"), std::string::npos) << missing.out;
-  EXPECT_NE(missing.out.find("point 1: sphere L8 gouraud 48x36 reference"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("3 of the sweep's 12 points are in none"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("point 4: sphere L16 gouraud 48x36 reference"), std::string::npos) << missing.out;
   EXPECT_FALSE(fs::exists(p("part")));
   ASSERT_EQ(run_shell("bench merge " + p("s1") + " " + p("s3") + " --allow-missing --out " + p("part")).code, 0);
-  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "part" / "results.json"))["merge"]["missing_points"].size(), 4u);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "part" / "results.json"))["merge"]["missing_points"].size(), 3u);
 
   // Overlap, another sweep, not a bench folder: exit 3 naming the problem.
   const ShellRun dup = run_shell("bench merge " + p("s1") + " " + p("s1") + " --out " + p("d"));

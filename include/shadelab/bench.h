@@ -31,12 +31,17 @@ struct BenchShape {
 // analytic spec as parse_shape reads it. Throws UsageError.
 BenchShape bench_shape(const std::string& text, const std::vector<int>& levels);
 
-// One shard of a sweep, "K/N": the points whose index in the canonical order
-// (bench_points) is K-1 modulo N. 1/1 is the whole sweep.
+// One shard of a sweep, "K/N". The sweep's points (bench_points) are dealt
+// out by tessellation level: unit u is every mode of the u-th (shape, size,
+// rig, level) in the canonical order, and shard K holds the units with
+// u mod N = K-1. The modes of one level are so timed side by side on one
+// machine (a plain point stripe would put every Phong point on one machine
+// whenever N is a multiple of the mode count), and the costly fine levels
+// spread over all shards. 1/1 is the whole sweep.
 struct BenchShard {
   int index = 1;  // K, 1-based
   int count = 1;  // N
-  bool contains(std::size_t point) const { return point % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1); }
+  bool contains_unit(std::size_t unit) const { return unit % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1); }
   bool whole() const { return count == 1; }
 };
 // "K/N" with 1 <= K <= N; throws UsageError naming what is wrong.
@@ -111,6 +116,8 @@ std::string bench_point_text(const BenchPoint& point);
 
 // Number of grid points `config` describes (the whole sweep, every shard).
 std::size_t bench_point_count(const BenchConfig& config);
+// Whether point `index` belongs to config.shard (see BenchShard).
+bool bench_in_shard(const BenchConfig& config, std::size_t index);
 // Number of them in config.shard.
 std::size_t bench_shard_point_count(const BenchConfig& config);
 // Runs the sweep. One Renderer is reused for every frame. Throws UsageError

@@ -275,8 +275,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
   cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
   cmd->add_option("-o,--out", a->out, "output directory (required)");
-  cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the points whose index is K-1 mod N; "
-                                       "join the folders with `bench merge`");
+  cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the tessellation levels (each with all its modes) "
+                                       "whose index is K-1 mod N; join the folders with `bench merge`");
   cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");
   cmd->add_option("--model", a->models, "also time an OBJ model (repeatable; no analytic truth, so no error)");
   cmd->add_option("--shapes", a->shapes, "analytic shapes: sphere,torus or specs like sphere:0,0,0,1 ('none': models only)");

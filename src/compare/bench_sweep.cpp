@@ -244,10 +244,14 @@ std::size_t bench_point_count(const BenchConfig& c) {
   return levels * c.modes.size() * c.sizes.size() * c.rigs.size();
 }
 
+bool bench_in_shard(const BenchConfig& c, std::size_t index) {
+  return !c.modes.empty() && c.shard.contains_unit(index / c.modes.size());
+}
+
 std::size_t bench_shard_point_count(const BenchConfig& c) {
   const std::size_t all = bench_point_count(c);
   std::size_t n = 0;
-  for (std::size_t i = 0; i < all; ++i) n += c.shard.contains(i);
+  for (std::size_t i = 0; i < all; ++i) n += bench_in_shard(c, i);
   return n;
 }
 
@@ -257,8 +261,9 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
   if (bench_point_count(c) == 0) throw UsageError("bench: the grid is empty (no shape, level, mode, size or rig)");
   const std::size_t total = bench_shard_point_count(c);
   if (total == 0)
-    throw UsageError("bench: shard " + std::to_string(c.shard.index) + "/" + std::to_string(c.shard.count) + " holds no point (the sweep has only " +
-                     std::to_string(bench_point_count(c)) + ")");
+    throw UsageError("bench: shard " + std::to_string(c.shard.index) + "/" + std::to_string(c.shard.count) +
+                     " holds no point: this sweep has " + std::to_string(bench_point_count(c) / c.modes.size()) +
+                     " tessellation levels to deal out, so at most that many shards");
   if (c.frames < 1 || c.frames > 1000) throw UsageError("bench: --frames must be in [1, 1000]");
   if (c.warmup < 0 || c.warmup > 100) throw UsageError("bench: --warmup must be in [0, 100]");
   for (const std::string& rig : c.rigs) (void)bench_rig(rig);
@@ -288,7 +293,7 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
       for (const std::string& rig : c.rigs) {
         const std::size_t group = (shape.analytic ? shape.levels.size() : 1) * per_level;
         bool needed = false;
-        for (std::size_t i = point; i < point + group; ++i) needed |= c.shard.contains(i);
+        for (std::size_t i = point; i < point + group; ++i) needed |= bench_in_shard(c, i);
         if (!needed) {
           point += group;
           continue;
@@ -324,9 +329,7 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
         }
         const std::vector<int> levels = shape.analytic ? shape.levels : std::vector<int>{0};
         for (int level : levels) {
-          bool level_needed = false;
-          for (std::size_t i = point; i < point + per_level; ++i) level_needed |= c.shard.contains(i);
-          if (!level_needed) {
+          if (!bench_in_shard(c, point)) {
             point += per_level;
             continue;
           }
@@ -337,7 +340,6 @@ std::vector<BenchRow> run_bench(const BenchConfig& c, const BenchProgressFn& pro
           }
           for (Shading mode : c.modes) {
             const std::size_t this_point = point++;
-            if (!c.shard.contains(this_point)) continue;
             RenderSettings ps = rs;
             ps.shading = mode;
             renderer.set_settings(ps);
@@ -536,7 +538,7 @@ std::string bench_json(const BenchConfig& c, const std::vector<BenchRow>& rows, 
   j["preset"] = c.preset;
   j["machine"] = machine_json(m);
   j["shard"] = {{"index", c.shard.index}, {"count", c.shard.count}, {"points_total", bench_point_count(c)},
-                {"points", rows.size()}, {"rule", "the points whose index in the sweep's canonical order is index-1 modulo count"}};
+                {"points", rows.size()}, {"rule", "every mode of the u-th (shape, size, rig, level) of the sweep's canonical order, for u = index-1 modulo count"}};
   if (merge) {
     json sources = json::array();
     for (std::size_t i = 0; i < merge->sources.size(); ++i)

@@ -7,6 +7,7 @@ add_library(shadelab_core
   analytic/analytic_renderer.cpp
   illumination/lights.cpp
   illumination/registry.cpp
+  illumination/isa_env.cpp
   pipeline/vertex_stage.cpp
   pipeline/clipper.cpp
   pipeline/triangle_setup.cpp
@@ -42,6 +43,7 @@ add_executable(shadelab
   cli/main.cpp
   cli/cli_common.cpp
   cli/scene_flags.cpp
+  cli/limit_flags.cpp
   cli/render_command.cpp
   cli/gen_command.cpp
   cli/diff_command.cpp

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "corpus/black_png.h"
 #include "corpus/run_cli.h"
 #include "scratch.h"
 #include "shadelab/error.h"
@@ -153,6 +154,11 @@ TEST_P(CorpusCase, BehavesAsListed) {
       ASSERT_EQ(::chmod(place(step["chmod"][0]).c_str(), std::stoi(step["chmod"][1].get<std::string>(), nullptr, 8)), 0);
     } else if (step.contains("copy")) {
       fs::copy_file(place(step["copy"][0]), place(step["copy"][1]));
+    } else if (step.contains("black_png")) {  // [path, width, height, channels]: a decompression bomb, made here
+      const json& b = step["black_png"];
+      ASSERT_TRUE(shadelab::testing::write_black_png(place(b[0]).string(), b[1].get<std::uint32_t>(), b[2].get<std::uint32_t>(),
+                                                     b[3].get<int>()))
+          << step;
     } else if (step.contains("write")) {
       std::ofstream f(place(step["write"]), std::ios::binary);
       for (const json& part : step["parts"])
@@ -166,12 +172,12 @@ TEST_P(CorpusCase, BehavesAsListed) {
   for (const json& a : spec.at("args")) args.push_back(expand(a.get<std::string>()));
   const auto before = snapshot(outdir);
   const double max_seconds = spec.value("max_seconds", 10.0);
-  const CliResult r = run_cli(args, 10.0);
+  const CliResult r = run_cli(args, std::max(10.0, max_seconds));
   std::string cmdline = "shadelab";
   for (const auto& a : args) cmdline += " " + a;
   SCOPED_TRACE(cmdline + "\n" + r.describe());
 
-  ASSERT_FALSE(r.timed_out) << "hung (> 10 s)";
+  ASSERT_FALSE(r.timed_out) << "hung (> " << std::max(10.0, max_seconds) << " s)";
   ASSERT_EQ(r.signal, 0) << "crashed";
   EXPECT_EQ(r.exit_code, spec.at("exit").get<int>());
   EXPECT_LE(r.seconds, max_seconds);

@@ -286,10 +286,26 @@ class DiffCli : public ::testing::Test {
 };
 
 TEST_F(DiffCli, IdenticalPassesWithTextReport) {
-  EXPECT_EQ(diff("a.png a2.png"), 0) << err();
+  EXPECT_EQ(diff("a.png a2.png --fail 0"), 0) << err();
   EXPECT_NE(out_.find("compared_pixels: 4\n"), std::string::npos) << out_;
   EXPECT_NE(out_.find("psnr_db: inf\n"), std::string::npos) << out_;
   EXPECT_NE(out_.find("pass: true\n"), std::string::npos) << out_;
+}
+
+TEST_F(DiffCli, WithoutAGatePassIsNullAndTheExitZero) {
+  // b differs from a in one of four pixels: nothing was asked, so nothing passed or failed.
+  ASSERT_EQ(diff("a.png b.png --json"), 0) << err();
+  const auto j = nlohmann::json::parse(out_);
+  ASSERT_TRUE(j.contains("pass"));
+  EXPECT_TRUE(j["pass"].is_null()) << out_;
+  EXPECT_EQ(j["over_threshold"], 1);
+  ASSERT_EQ(diff("a.png b.png"), 0);
+  EXPECT_NE(out_.find("pass: none (no gate given)\n"), std::string::npos) << out_;
+  // Any one gate makes it a boolean.
+  for (const char* gate : {"--fail 0.3", "--fail-percent 30", "--max-mismatch 0"}) {
+    ASSERT_EQ(diff(std::string("a.png b.png --json ") + gate), 0) << gate;
+    EXPECT_EQ(nlohmann::json::parse(out_)["pass"], true) << gate;
+  }
 }
 
 TEST_F(DiffCli, GatesDecideTheExitCode) {
@@ -320,7 +336,7 @@ TEST_F(DiffCli, JsonReportHasTheDocumentedKeys) {
   EXPECT_TRUE(j["psnr_db"].is_number());
   EXPECT_EQ(j["pass"], false);
 
-  ASSERT_EQ(diff("a.png a2.png --json"), 0);
+  ASSERT_EQ(diff("a.png a2.png --json --fail-percent 0"), 0);
   const auto same = nlohmann::json::parse(out_);
   EXPECT_EQ(same["psnr_db"], "inf");
   EXPECT_EQ(same["pass"], true);

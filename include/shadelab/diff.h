@@ -57,6 +57,28 @@ struct DiffResult {
 DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, const Coverage& cover_b,
                        double threshold = kDefaultDiffThreshold);
 
+// The same straight from images as stored (`shadelab diff`): no float copies.
+// A null cover means the image's own alpha, or every pixel. Without
+// `per_pixel` the result's error and state stay empty (only the heatmap and
+// the side-by-side strip need them), so the working set is the two images.
+DiffResult diff_images(const PackedImage& a, const PackedImage& b, const Coverage* cover_a, const Coverage* cover_b,
+                       double threshold, bool per_pixel);
+// Coverage from a mask image as stored: covered where its largest channel > 0.5.
+Coverage coverage_from_mask(const PackedImage& mask);
+
+// What `shadelab diff` holds at its peak, in bytes, from the headers alone:
+// both images as decoded plus the decoder's buffer of the larger one (stb
+// inflates into a buffer as large as the image, then unfilters into
+// another), the masks and their coverage, and with a heatmap or a
+// side-by-side strip the per-pixel errors and those images in float RGB.
+struct DiffMemoryInputs {
+  ImageInfo a, b;
+  const ImageInfo* mask_a = nullptr;
+  const ImageInfo* mask_b = nullptr;
+  bool heatmap = false, side_by_side = false;
+};
+std::uint64_t diff_memory_estimate(const DiffMemoryInputs& in);
+
 // The heatmap scale used when none is given: the largest finite error, or
 // 1/255 when there is none above 0.
 double default_heatmap_scale(const DiffResult& diff);

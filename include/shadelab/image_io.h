@@ -3,6 +3,7 @@
 // error or a kill never leaves a truncated image.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,47 @@ void write_coverage_png(const std::string& path, const Frame& frame);
 
 // Reads .png (via stb_image) or .pfm (both "PF" and "Pf"). Throws InputError.
 Image read_image(const std::string& path);
+
+// What an image file holds, from its header alone (PNG IHDR, PFM header):
+// nothing is decoded, so a caller can refuse a decompression bomb first.
+// Throws InputError as read_image does for a bad header or size.
+struct ImageInfo {
+  int width = 0, height = 0;
+  int channels = 0;          // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA (PFM: 1 or 3)
+  int bytes_per_sample = 1;  // 1 or 2 (PNG), 4 (PFM)
+  std::uint64_t pixels() const { return static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height); }
+  std::uint64_t decoded_bytes() const { return pixels() * static_cast<std::uint64_t>(channels * bytes_per_sample); }
+};
+ImageInfo read_image_info(const std::string& path);
+
+// An image as stored, not widened to float RGB: the decoder's own buffer of
+// 8- or 16-bit PNG samples, or PFM floats, row 0 at the top. A quarter to a
+// twelfth of an Image's memory; read_image is this, converted.
+struct PackedImage {
+  ImageInfo info;
+  std::shared_ptr<const void> samples;  // info.channels samples per pixel
+  bool has_alpha() const { return info.channels == 2 || info.channels == 4; }
+  float sample(std::size_t k) const {
+    switch (info.bytes_per_sample) {
+      case 1: return static_cast<const std::uint8_t*>(samples.get())[k] * (1.0f / 255.0f);
+      case 2: return static_cast<const std::uint16_t*>(samples.get())[k] * (1.0f / 65535.0f);
+      default: return static_cast<const float*>(samples.get())[k];
+    }
+  }
+  glm::vec3 rgb(std::size_t i) const {
+    const std::size_t base = i * static_cast<std::size_t>(info.channels);
+    if (info.channels <= 2) return glm::vec3(sample(base));
+    return {sample(base), sample(base + 1), sample(base + 2)};
+  }
+  // Alpha > 0; true without alpha.
+  bool covered(std::size_t i) const {
+    return !has_alpha() || sample(i * static_cast<std::size_t>(info.channels) + static_cast<std::size_t>(info.channels - 1)) > 0.0f;
+  }
+};
+// Throws InputError as read_image.
+PackedImage read_packed_image(const std::string& path);
+// The float Image of a packed one (alpha read as coverage).
+Image unpack_image(const PackedImage& packed);
 
 // Writes `bytes` to `path` atomically (temporary file + rename). Throws OutputError.
 void write_file_atomic(const std::string& path, const void* bytes, std::size_t size);

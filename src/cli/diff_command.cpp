@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/limit_flags.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/image_io.h"
@@ -23,7 +24,10 @@ namespace {
 // This command's own exit codes: a scripted comparison only needs to tell
 // "differs" from "could not compare", so every error is 2.
 constexpr const char* kDiffExitCodes =
-    "Exit codes: 0 pass, 1 fail (a --fail, --fail-percent or --max-mismatch gate was exceeded), "
+    "Without a gate (--fail, --fail-percent, --max-mismatch) nothing is judged: \"pass\" is null in --json, \"none\" in text, "
+    "and the exit status is 0.\n"
+    "Sizes and the memory needed are checked from the file headers before decoding (--max-size, --max-memory-mb, as render).\n"
+    "Exit codes: 0 pass (or no gate), 1 fail (a --fail, --fail-percent or --max-mismatch gate was exceeded), "
     "2 usage, input or output error (missing or unreadable file, size mismatch).\n"
     "Infinite values (psnr_db of identical images, max_abs with NaN/Inf samples) print as inf; "
     "in --json they are the string \"inf\".";
@@ -38,6 +42,7 @@ struct DiffArgs {
   bool json = false;
   std::string heatmap_path, side_by_side_path;
   std::optional<double> scale;
+  LimitFlags limit_text;  // --max-size, --max-memory-mb, as render
 };
 
 void require(bool ok, const std::string& message) {
@@ -73,15 +78,44 @@ void validate(const DiffArgs& args) {
   if (args.scale) require(std::isfinite(*args.scale) && *args.scale > 0.0, "--scale must be a finite number > 0");
 }
 
-Coverage load_coverage(const Image& image, const std::string& mask_path, const char* which) {
-  if (mask_path.empty()) return coverage_of(image);
-  const Image mask = read_image(mask_path);
-  if (mask.width != image.width || mask.height != image.height)
-    throw UsageError(std::string("--mask-") + which + " " + mask_path + " is " + std::to_string(mask.width) + "x" +
-                     std::to_string(mask.height) + " but the image is " + std::to_string(image.width) + "x" +
-                     std::to_string(image.height));
-  return coverage_from_mask(mask);
+std::string size_text(const ImageInfo& i) { return std::to_string(i.width) + "x" + std::to_string(i.height); }
+
+// An explicit mask's coverage (the mask is read, reduced and freed), or
+// nullopt: the image's own alpha, or every pixel.
+std::optional<Coverage> load_mask(const std::string& mask_path) {
+  if (mask_path.empty()) return std::nullopt;
+  return coverage_from_mask(read_packed_image(mask_path));
 }
+
+std::optional<ImageInfo> mask_info(const std::string& mask_path, const ImageInfo& image, const char* which) {
+  if (mask_path.empty()) return std::nullopt;
+  const ImageInfo mask = read_image_info(mask_path);
+  if (mask.width != image.width || mask.height != image.height)
+    throw UsageError(std::string("--mask-") + which + " " + mask_path + " is " + size_text(mask) + " but the image is " + size_text(image));
+  return mask;
+}
+
+// Sizes and memory from the headers alone, before anything is decoded: a
+// few-hundred-KB PNG can declare 12000x12000 (a decompression bomb).
+void check_inputs(const DiffArgs& args, const Limits& limits) {
+  const ImageInfo a = read_image_info(args.a_path);
+  const ImageInfo b = read_image_info(args.b_path);
+  if (a.width != b.width || a.height != b.height)
+    throw UsageError("images differ in size: " + args.a_path + " is " + size_text(a) + ", " + args.b_path + " is " + size_text(b));
+  if (a.width > limits.max_image_side || a.height > limits.max_image_side)
+    throw UsageError(args.a_path + " and " + args.b_path + " are " + size_text(a) + ", over the limit of " +
+                     std::to_string(limits.max_image_side) + " pixels per side (raise it with --max-size)");
+  const std::optional<ImageInfo> ma = mask_info(args.mask_a, a, "a"), mb = mask_info(args.mask_b, a, "b");
+  DiffMemoryInputs m{a, b, ma ? &*ma : nullptr, mb ? &*mb : nullptr, !args.heatmap_path.empty(), !args.side_by_side_path.empty()};
+  const std::uint64_t need = diff_memory_estimate(m);
+  if (need > limits.max_memory_bytes)
+    throw UsageError("comparing two " + size_text(a) + " images" + (m.heatmap || m.side_by_side ? " with a heatmap" : "") +
+                     " needs about " + std::to_string(need >> 20) + " MiB (decoded " + std::to_string(a.decoded_bytes() >> 20) +
+                     " + " + std::to_string(b.decoded_bytes() >> 20) + " MiB, and the decoder's buffer); the limit is " +
+                     std::to_string(limits.max_memory_bytes >> 20) + " MiB (raise it with --max-memory-mb)");
+}
+
+bool has_gate(const DiffArgs& args) { return args.fail_above || args.fail_percent || args.max_mismatch; }
 
 bool passes(const DiffResult& d, const DiffArgs& args) {
   if (args.fail_above && d.max_abs > *args.fail_above) return false;  // max_abs is +inf for NaN/Inf
@@ -104,7 +138,9 @@ nlohmann::json number_json(double v) {
   return v;
 }
 
-void print_report(const DiffResult& d, bool pass, bool json) {
+// `pass` is null (JSON) or "none" (text) when no gate was given: nothing was
+// asked, so nothing passed or failed (the exit status is 0).
+void print_report(const DiffResult& d, std::optional<bool> pass, bool json) {
   if (json) {
     nlohmann::json j = {
         {"width", d.width},
@@ -121,7 +157,7 @@ void print_report(const DiffResult& d, bool pass, bool json) {
         {"over_threshold", d.over_threshold},
         {"over_threshold_fraction", d.over_threshold_fraction},
         {"nonfinite_pixels", d.nonfinite_pixels},
-        {"pass", pass},
+        {"pass", pass ? nlohmann::json(*pass) : nlohmann::json(nullptr)},
     };
     std::cout << j.dump() << "\n";
     return;
@@ -140,31 +176,32 @@ void print_report(const DiffResult& d, bool pass, bool json) {
             << "over_threshold: " << d.over_threshold << "\n"
             << "over_threshold_fraction: " << number_text(d.over_threshold_fraction) << "\n"
             << "nonfinite_pixels: " << d.nonfinite_pixels << "\n"
-            << "pass: " << (pass ? "true" : "false") << "\n";
+            << "pass: " << (!pass ? "none (no gate given)" : *pass ? "true" : "false") << "\n";
 }
 
 void write_image(const std::string& path, const Image& img) { write_color(path, img.width, img.height, img.rgb); }
 
 int run_diff(const DiffArgs& args) {
   validate(args);
-  const Image a = read_image(args.a_path);
-  const Image b = read_image(args.b_path);
-  if (a.width != b.width || a.height != b.height)
-    throw UsageError("images differ in size: " + args.a_path + " is " + std::to_string(a.width) + "x" +
-                     std::to_string(a.height) + ", " + args.b_path + " is " + std::to_string(b.width) + "x" +
-                     std::to_string(b.height));
-  const Coverage cover_a = load_coverage(a, args.mask_a, "a");
-  const Coverage cover_b = load_coverage(b, args.mask_b, "b");
-  const DiffResult d = diff_images(a, b, cover_a, cover_b, args.threshold);
+  Limits limits;
+  apply_limit_flags(args.limit_text, limits);
+  check_inputs(args, limits);
+  // The images stay as decoded (8-bit samples for an 8-bit PNG); per-pixel
+  // errors are kept only for the pictures that draw them.
+  const std::optional<Coverage> cover_a = load_mask(args.mask_a), cover_b = load_mask(args.mask_b);
+  const PackedImage a = read_packed_image(args.a_path);
+  const PackedImage b = read_packed_image(args.b_path);
+  const bool pictures = !args.heatmap_path.empty() || !args.side_by_side_path.empty();
+  const DiffResult d = diff_images(a, b, cover_a ? &*cover_a : nullptr, cover_b ? &*cover_b : nullptr, args.threshold, pictures);
 
-  if (!args.heatmap_path.empty() || !args.side_by_side_path.empty()) {
+  if (pictures) {
     const Image heat = render_heatmap(d, args.scale ? *args.scale : default_heatmap_scale(d));
     if (!args.heatmap_path.empty()) write_image(args.heatmap_path, heat);
-    if (!args.side_by_side_path.empty()) write_image(args.side_by_side_path, side_by_side(a, b, heat));
+    if (!args.side_by_side_path.empty()) write_image(args.side_by_side_path, side_by_side(unpack_image(a), unpack_image(b), heat));
   }
-  const bool pass = passes(d, args);
+  const std::optional<bool> pass = has_gate(args) ? std::optional<bool>(passes(d, args)) : std::nullopt;
   print_report(d, pass, args.json);
-  return pass ? kExitOk : kExitFailure;
+  return pass.value_or(true) ? kExitOk : kExitFailure;
 }
 
 }  // namespace
@@ -191,6 +228,7 @@ void add_diff_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--heatmap", args->heatmap_path, "Write a false-colour error map with a colour bar (.png/.pfm/.hdr)");
   cmd->add_option("--side-by-side", args->side_by_side_path, "Write A | B | heatmap as one image");
   cmd->add_option("--scale", args->scale, "Error shown as white in the heatmap (default: the largest finite error)");
+  add_limit_flags(*cmd, args->limit_text, LimitSet::images);
 
   cmd->callback([args, &exit_code]() {
     // Any error is 2 for this command (guarded maps input/output errors to 3/4

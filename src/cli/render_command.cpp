@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/limit_flags.h"
+#include "pipeline/build_info.h"
 #include "cli/scene_flags.h"
 #include "core/strict_parse.h"
 #include "shadelab/analytic.h"
@@ -36,7 +38,7 @@ namespace {
 struct NumberFlags {
   std::string crease;
   std::string threads, frames, tile;
-  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners;
+  LimitFlags limits;  // --max-size ... --max-corners (cli/limit_flags.h)
 };
 
 struct RenderArgs {
@@ -54,31 +56,10 @@ struct RenderArgs {
 // the stack, and ~100,000 threads overflow it (a segfault, not an error).
 // The image writers take at most this many pixels (16384 x 16384).
 constexpr std::uint64_t kMaxWritablePixels = 1ull << 28;
-// --max-file-mb / --max-memory-mb: at most 2^40 MiB, so bytes fit in 64 bits.
-constexpr double kMaxMiB = 1099511627776.0;
 
 std::optional<float> float_flag(const std::string& text, const char* flag) {
   if (text.empty()) return std::nullopt;
   return parse_float_strict(text, flag);
-}
-
-// A whole number in [lo, hi]; "-1", "1e6", "0x10" and "12abc" are errors.
-std::uint64_t count_flag(const std::string& text, const char* flag, std::uint64_t lo, std::uint64_t hi) {
-  std::uint64_t v = 0;
-  const char* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, v);
-  if (text.empty() || r.ptr != end || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range))
-    throw UsageError(std::string(flag) + ": '" + text + "' is not a whole number");
-  if (r.ec == std::errc::result_out_of_range || v < lo || v > hi)
-    throw UsageError(std::string(flag) + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     text);
-  return v;
-}
-
-double mib_flag(const std::string& text, const char* flag) {
-  const double v = parse_float_strict(text, flag);
-  if (!(v > 0.0 && v <= kMaxMiB)) throw UsageError(std::string(flag) + ": must be > 0 and at most 2^40 MiB, got " + text);
-  return v;
 }
 
 void parse_numbers(RenderArgs& a) {
@@ -87,15 +68,7 @@ void parse_numbers(RenderArgs& a) {
   if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, static_cast<std::uint64_t>(kMaxThreads)));
   if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
   if (!t.tile.empty()) a.tile = static_cast<int>(count_flag(t.tile, "--tile-size", 4, 1024));
-  Limits& l = a.limits;
-  if (!t.max_size.empty()) l.max_image_side = static_cast<int>(count_flag(t.max_size, "--max-size", 1, 32768));
-  if (!t.max_triangles.empty()) l.max_triangles = count_flag(t.max_triangles, "--max-triangles", 1, 0xffffffffu / 3);
-  if (!t.max_line.empty()) l.max_line_bytes = count_flag(t.max_line, "--max-line", 1, 1ull << 40);
-  if (!t.max_corners.empty()) l.max_polygon_corners = count_flag(t.max_corners, "--max-corners", 3, 1ull << 32);
-  if (!t.max_file_mb.empty())
-    l.max_file_bytes = static_cast<std::uint64_t>(std::ceil(mib_flag(t.max_file_mb, "--max-file-mb") * 1048576.0));
-  if (!t.max_memory_mb.empty())
-    l.max_memory_bytes = static_cast<std::uint64_t>(std::ceil(mib_flag(t.max_memory_mb, "--max-memory-mb") * 1048576.0));
+  apply_limit_flags(t.limits, a.limits);
 }
 
 std::string lower_extension(const std::string& path) {
@@ -238,7 +211,8 @@ int run(RenderArgs& a) {
                           {"ms_raster", st.ms_raster},
                           {"ms_shade", st.ms_shade},
                           {"pixels_shaded", st.pixels_shaded},
-                          {"fragments", st.fragments}};
+                          {"fragments", st.fragments},
+                          {"isa", build_info::isa_summary()}};  // the kernel variant that ran (SHADELAB_ISA)
       std::cout << j.dump() << std::endl;
     }
     }
@@ -277,12 +251,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
   cmd->add_option("--crease-angle", args->text.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
-  cmd->add_option("--max-size", args->text.max_size, "limit: image side in pixels (default 16384; the renderer takes at most 32768)");
-  cmd->add_option("--max-triangles", args->text.max_triangles, "limit: triangles after triangulation (default 50000000)");
-  cmd->add_option("--max-file-mb", args->text.max_file_mb, "limit: input file size in MiB (default 1024)");
-  cmd->add_option("--max-memory-mb", args->text.max_memory_mb, "limit: estimated memory in MiB (default 8192)");
-  cmd->add_option("--max-line", args->text.max_line, "limit: OBJ/MTL line length in bytes (default 1048576)");
-  cmd->add_option("--max-corners", args->text.max_corners, "limit: corners of one face (default 1024)");
+  add_limit_flags(*cmd, args->text.limits, LimitSet::models);
   cmd->callback([args, &exit_code]() { exit_code = guarded([&] { return run(*args); }); });
 }
 

@@ -65,43 +65,45 @@ Coverage coverage_of(const Image& image) {
   return Coverage(image.rgb.size(), 1);
 }
 
-DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, const Coverage& cover_b,
-                       double threshold) {
-  if (a.width != b.width || a.height != b.height)
-    throw UsageError("images differ in size: A is " + size_text(a.width, a.height) + ", B is " +
-                     size_text(b.width, b.height));
-  const std::size_t n = pixel_count(a);
-  if (a.rgb.size() != n || b.rgb.size() != n) throw UsageError("image buffer does not match its size");
-  if (cover_a.size() != n || cover_b.size() != n)
-    throw UsageError("coverage masks must be " + size_text(a.width, a.height) + " like the images");
+namespace {
+
+// The metrics over the pixels both cover; `rgb_a(i)`, `covered_a(i)` etc.
+// read the images in whatever form they are held.
+template <class RgbA, class RgbB, class CoverA, class CoverB>
+DiffResult diff_core(int width, int height, const RgbA& rgb_a, const RgbB& rgb_b, const CoverA& covered_a,
+                     const CoverB& covered_b, double threshold, bool per_pixel) {
   if (!(threshold >= 0.0) || !std::isfinite(threshold))
     throw UsageError("threshold must be a finite number >= 0");
-
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   DiffResult r;
-  r.width = a.width;
-  r.height = a.height;
+  r.width = width;
+  r.height = height;
   r.threshold = threshold;
-  r.error.assign(n, 0.0f);
-  r.state.assign(n, PixelState::kUncovered);
+  if (per_pixel) {
+    r.error.assign(n, 0.0f);
+    r.state.assign(n, PixelState::kUncovered);
+  }
 
   double sum = 0.0, sum_sq = 0.0;
   std::uint64_t finite_samples = 0;
   double worst = -1.0;  // so the first compared pixel sets the max position
   for (std::size_t i = 0; i < n; ++i) {
-    if (!cover_a[i] || !cover_b[i]) {
-      if (cover_a[i] != cover_b[i]) {
-        r.state[i] = PixelState::kMismatch;
+    const bool ca = covered_a(i), cb = covered_b(i);
+    if (!ca || !cb) {
+      if (ca != cb) {
+        if (per_pixel) r.state[i] = PixelState::kMismatch;
         ++r.coverage_mismatch;
       }
       continue;
     }
-    r.state[i] = PixelState::kCompared;
+    if (per_pixel) r.state[i] = PixelState::kCompared;
     ++r.compared_pixels;
+    const glm::vec3 pa = rgb_a(i), pb = rgb_b(i);
     double pixel_err = 0.0;
     bool nonfinite = false;
     for (int c = 0; c < 3; ++c) {
       // In double: the difference of two large floats can overflow float.
-      const double va = a.rgb[i][c], vb = b.rgb[i][c];
+      const double va = pa[c], vb = pb[c];
       if (!std::isfinite(va) || !std::isfinite(vb)) {
         nonfinite = true;
         continue;
@@ -116,12 +118,12 @@ DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, 
       pixel_err = kInf;
       ++r.nonfinite_pixels;
     }
-    r.error[i] = static_cast<float>(pixel_err);
+    if (per_pixel) r.error[i] = static_cast<float>(pixel_err);
     if (pixel_err > threshold) ++r.over_threshold;
     if (pixel_err > worst) {
       worst = pixel_err;
-      r.max_abs_x = static_cast<int>(i % static_cast<std::size_t>(a.width));
-      r.max_abs_y = static_cast<int>(i / static_cast<std::size_t>(a.width));
+      r.max_abs_x = static_cast<int>(i % static_cast<std::size_t>(width));
+      r.max_abs_y = static_cast<int>(i / static_cast<std::size_t>(width));
     }
   }
 
@@ -137,6 +139,70 @@ DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, 
   if (r.compared_pixels > 0)
     r.over_threshold_fraction = static_cast<double>(r.over_threshold) / static_cast<double>(r.compared_pixels);
   return r;
+}
+
+}  // namespace
+
+DiffResult diff_images(const Image& a, const Image& b, const Coverage& cover_a, const Coverage& cover_b,
+                       double threshold) {
+  if (a.width != b.width || a.height != b.height)
+    throw UsageError("images differ in size: A is " + size_text(a.width, a.height) + ", B is " +
+                     size_text(b.width, b.height));
+  const std::size_t n = pixel_count(a);
+  if (a.rgb.size() != n || b.rgb.size() != n) throw UsageError("image buffer does not match its size");
+  if (cover_a.size() != n || cover_b.size() != n)
+    throw UsageError("coverage masks must be " + size_text(a.width, a.height) + " like the images");
+  return diff_core(
+      a.width, a.height, [&](std::size_t i) { return a.rgb[i]; }, [&](std::size_t i) { return b.rgb[i]; },
+      [&](std::size_t i) { return cover_a[i] != 0; }, [&](std::size_t i) { return cover_b[i] != 0; }, threshold, true);
+}
+
+DiffResult diff_images(const PackedImage& a, const PackedImage& b, const Coverage* cover_a, const Coverage* cover_b,
+                       double threshold, bool per_pixel) {
+  if (a.info.width != b.info.width || a.info.height != b.info.height)
+    throw UsageError("images differ in size: A is " + size_text(a.info.width, a.info.height) + ", B is " +
+                     size_text(b.info.width, b.info.height));
+  const std::size_t n = static_cast<std::size_t>(a.info.pixels());
+  if ((cover_a && cover_a->size() != n) || (cover_b && cover_b->size() != n))
+    throw UsageError("coverage masks must be " + size_text(a.info.width, a.info.height) + " like the images");
+  const auto rgb_a = [&](std::size_t i) { return a.rgb(i); };
+  const auto rgb_b = [&](std::size_t i) { return b.rgb(i); };
+  const auto cov_a = [&](std::size_t i) { return cover_a ? (*cover_a)[i] != 0 : a.covered(i); };
+  const auto cov_b = [&](std::size_t i) { return cover_b ? (*cover_b)[i] != 0 : b.covered(i); };
+  return diff_core(a.info.width, a.info.height, rgb_a, rgb_b, cov_a, cov_b, threshold, per_pixel);
+}
+
+Coverage coverage_from_mask(const PackedImage& mask) {
+  Coverage cover(static_cast<std::size_t>(mask.info.pixels()));
+  for (std::size_t i = 0; i < cover.size(); ++i) {
+    const glm::vec3 p = mask.rgb(i);
+    cover[i] = std::max({p.r, p.g, p.b}) > 0.5f ? 1 : 0;
+  }
+  return cover;
+}
+
+std::uint64_t diff_memory_estimate(const DiffMemoryInputs& in) {
+  const std::uint64_t px = in.a.pixels();
+  std::uint64_t bytes = in.a.decoded_bytes() + in.b.decoded_bytes();
+  std::uint64_t decoding = std::max(in.a.decoded_bytes(), in.b.decoded_bytes());  // the decoder's second buffer
+  for (const ImageInfo* m : {in.mask_a, in.mask_b})
+    if (m) {
+      bytes += m->decoded_bytes() + m->pixels();  // the mask and its coverage
+      decoding = std::max(decoding, m->decoded_bytes());
+    }
+  bytes += decoding;
+  if (in.heatmap || in.side_by_side) {
+    const std::uint64_t w = static_cast<std::uint64_t>(in.a.width) + 160, h = std::max<std::uint64_t>(in.a.height, 64);
+    bytes += px * (sizeof(float) + sizeof(PixelState));  // per-pixel error and state
+    bytes += w * h * sizeof(glm::vec3);                  // the heatmap
+    bytes += w * h * 4;                                  // its 8-bit copy while writing
+  }
+  if (in.side_by_side) {
+    const std::uint64_t w = 3 * static_cast<std::uint64_t>(in.a.width) + 200, h = std::max<std::uint64_t>(in.a.height, 64);
+    bytes += 2 * px * sizeof(glm::vec3);   // A and B in float RGB
+    bytes += w * h * (sizeof(glm::vec3) + 4);  // the strip and its 8-bit copy
+  }
+  return bytes;
 }
 
 double default_heatmap_scale(const DiffResult& diff) {

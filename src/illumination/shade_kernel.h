@@ -22,6 +22,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "illumination/isa_env.h"
 #include "illumination/lights.h"
 #include "illumination/model_math.h"
 
@@ -103,17 +104,10 @@ inline const char* kernel_isa_name(KernelIsa isa) {
 
 namespace detail {
 // The variant in use: the best one, or SHADELAB_ISA=baseline|avx2|avx512 from
-// the environment if the CPU supports it (for benchmarks).
+// the environment if the CPU supports it (for benchmarks; isa_env.h warns
+// about other values).
 inline std::atomic<int>& kernel_isa_slot() {
-  static std::atomic<int> slot{[] {
-    const KernelIsa best = best_kernel_isa();
-    KernelIsa want = best;
-    if (const char* env = std::getenv("SHADELAB_ISA")) {
-      for (KernelIsa k : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512})
-        if (std::strcmp(env, kernel_isa_name(k)) == 0) want = k;
-    }
-    return static_cast<int>(static_cast<int>(want) < static_cast<int>(best) ? want : best);
-  }()};
+  static std::atomic<int> slot{static_cast<int>(kernel_isa_from_env(std::getenv("SHADELAB_ISA"), best_kernel_isa()))};
   return slot;
 }
 }  // namespace detail

@@ -130,7 +130,8 @@ class Fd {
   int fd_;
 };
 
-std::vector<unsigned char> read_whole_file(const std::string& path) {
+// The file's bytes, or only its first `prefix` bytes when given.
+std::vector<unsigned char> read_whole_file(const std::string& path, std::size_t prefix = 0) {
   // O_NONBLOCK so that opening a FIFO cannot hang before fstat rejects it.
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) throw InputError(path, 0, errno_text(errno));
@@ -141,9 +142,11 @@ std::vector<unsigned char> read_whole_file(const std::string& path) {
     throw InputError(path, 0, "file is " + std::to_string(st.st_size) + " bytes, over the 1 GiB limit");
 
   std::vector<unsigned char> data(static_cast<std::size_t>(st.st_size));
+  if (prefix) data.resize(std::min(data.size(), prefix));
   std::size_t got = 0;
   for (;;) {
     if (got == data.size()) {
+      if (prefix) break;
       // The file may have grown since fstat; keep reading, up to the cap.
       if (data.size() > kMaxReadBytes) throw InputError(path, 0, "file is over the 1 GiB limit");
       data.resize(data.size() + 65536);
@@ -160,55 +163,41 @@ std::vector<unsigned char> read_whole_file(const std::string& path) {
   return data;
 }
 
-Image read_png(const std::string& path, const std::vector<unsigned char>& file) {
-  if (file.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+// The declared size and sample layout of a PNG, from its header: `bytes` may
+// be only the start of the file.
+ImageInfo png_info(const std::string& path, const unsigned char* bytes, std::size_t size) {
+  if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw InputError(path, 0, "file too large for the PNG decoder");
-  const auto* bytes = file.data();
-  const int len = static_cast<int>(file.size());
+  const int len = static_cast<int>(size);
   int w = 0, h = 0, comp = 0;
-  // Check the declared size before decoding, so a tiny file cannot ask for a
-  // huge allocation.
   if (!stbi_info_from_memory(bytes, len, &w, &h, &comp))
     throw InputError(path, 0, std::string("not a readable PNG (") + stbi_failure_reason() + ")");
   if (w <= 0 || h <= 0 || static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > kMaxPixels)
     throw InputError(path, 0, "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " +
                                   std::to_string(kMaxPixels) + " pixel limit");
+  ImageInfo info;
+  info.width = w, info.height = h, info.channels = comp;
+  info.bytes_per_sample = stbi_is_16_bit_from_memory(bytes, len) != 0 ? 2 : 1;  // 16-bit PNGs keep their precision
+  return info;
+}
 
-  // 16-bit PNGs keep their precision; everything else is 8-bit.
-  // Decode before allocating the float image: a 121-byte PNG whose header
-  // claims 16000x16000 made us zero-fill 3 GB (13 s) before stb noticed the
-  // pixels were missing. stb's own buffer is only touched as data arrives.
-  const bool wide = stbi_is_16_bit_from_memory(bytes, len) != 0;
+PackedImage read_png(const std::string& path, const std::vector<unsigned char>& file) {
+  // The declared size is checked before decoding, so a tiny file cannot ask
+  // for a huge allocation; the caller may check it against a memory limit
+  // first (read_image_info).
+  PackedImage img;
+  img.info = png_info(path, file.data(), file.size());
+  const auto* bytes = file.data();
+  const int len = static_cast<int>(file.size());
+  int w = 0, h = 0, comp = 0;
+  // stb's buffer is only touched as data arrives: a 121-byte PNG whose header
+  // claims 16000x16000 fails here without filling gigabytes.
+  const bool wide = img.info.bytes_per_sample == 2;
   void* raw = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, len, &w, &h, &comp, 0))
                    : static_cast<void*>(stbi_load_from_memory(bytes, len, &w, &h, &comp, 0));
   if (!raw) throw InputError(path, 0, std::string("PNG decoding failed (") + stbi_failure_reason() + ")");
-  struct Free {
-    void* p;
-    ~Free() { stbi_image_free(p); }
-  } free_raw{raw};
-
-  Image img;
-  img.width = w;
-  img.height = h;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  img.rgb.resize(n);
-  img.has_alpha = comp == 2 || comp == 4;
-  if (img.has_alpha) img.alpha_mask.resize(n);
-  const float inv = wide ? 1.0f / 65535.0f : 1.0f / 255.0f;
-  const auto sample = [&](std::size_t k) -> float {
-    return wide ? static_cast<const stbi_us*>(raw)[k] * inv : static_cast<const stbi_uc*>(raw)[k] * inv;
-  };
-  const int colors = img.has_alpha ? comp - 1 : comp;  // 1 (grey) or 3 (RGB)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t base = i * static_cast<std::size_t>(comp);
-    if (colors == 1) {
-      const float g = sample(base);
-      img.rgb[i] = glm::vec3(g);
-    } else {
-      img.rgb[i] = glm::vec3(sample(base), sample(base + 1), sample(base + 2));
-    }
-    if (img.has_alpha) img.alpha_mask[i] = sample(base + static_cast<std::size_t>(colors)) > 0.0f ? 1 : 0;
-  }
+  img.samples = std::shared_ptr<const void>(raw, [](const void* p) { stbi_image_free(const_cast<void*>(p)); });
+  img.info.width = w, img.info.height = h, img.info.channels = comp;
   return img;
 }
 
@@ -266,27 +255,38 @@ class PfmHeader {
   std::size_t pos_ = 0;
 };
 
-Image read_pfm(const std::string& path, const std::vector<unsigned char>& file) {
+// The PFM header of `file` (which may be only its start): size and channels;
+// *payload the offset of the samples.
+ImageInfo pfm_info(const std::string& path, const std::vector<unsigned char>& file, bool* little, std::size_t* payload) {
   PfmHeader header(path, file);
   const std::string magic = header.token("magic");
   if (magic != "PF" && magic != "Pf") header.fail("not a PFM file (expected 'PF' or 'Pf')");
-  const int channels = magic == "PF" ? 3 : 1;
   const std::uint64_t w = header.size_value("width");
   const std::uint64_t h = header.size_value("height");
   if (w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)  // each <= 2^40 from the parser: no overflow
     header.fail("PFM is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " + std::to_string(kMaxPixels) +
                 " pixel limit");
-  const bool little = header.scale_value() < 0.0;  // the sign of the scale is the byte order
-  const std::size_t offset = header.payload_offset();
-  const std::uint64_t expected = w * h * static_cast<std::uint64_t>(channels) * 4;
+  *little = header.scale_value() < 0.0;  // the sign of the scale is the byte order
+  *payload = header.payload_offset();
+  ImageInfo info;
+  info.width = static_cast<int>(w), info.height = static_cast<int>(h);
+  info.channels = magic == "PF" ? 3 : 1;
+  info.bytes_per_sample = 4;
+  return info;
+}
+
+PackedImage read_pfm(const std::string& path, const std::vector<unsigned char>& file) {
+  bool little = true;
+  std::size_t offset = 0;
+  PackedImage img;
+  img.info = pfm_info(path, file, &little, &offset);
+  const std::uint64_t expected = img.info.decoded_bytes();
   const std::uint64_t actual = file.size() - offset;
   if (actual != expected)
-    header.fail("PFM payload is " + std::to_string(actual) + " bytes, expected " + std::to_string(expected));
-
-  Image img;
-  img.width = static_cast<int>(w);
-  img.height = static_cast<int>(h);
-  img.rgb.resize(static_cast<std::size_t>(w * h));
+    throw InputError(path, 0, "PFM payload is " + std::to_string(actual) + " bytes, expected " + std::to_string(expected));
+  const std::size_t w = static_cast<std::size_t>(img.info.width), h = static_cast<std::size_t>(img.info.height);
+  const std::size_t channels = static_cast<std::size_t>(img.info.channels);
+  std::shared_ptr<float[]> out(new float[w * h * channels]);
   const unsigned char* p = file.data() + offset;
   const auto next = [&]() {
     std::uint32_t bits = 0;
@@ -297,16 +297,8 @@ Image read_pfm(const std::string& path, const std::vector<unsigned char>& file) 
     return v;  // NaN / Inf are kept: the diff scores them as maximal error
   };
   for (std::size_t y = h; y-- > 0;)  // stored bottom row first
-    for (std::size_t x = 0; x < w; ++x) {
-      glm::vec3& px = img.rgb[y * w + x];
-      if (channels == 3) {
-        px.r = next();
-        px.g = next();
-        px.b = next();
-      } else {
-        px = glm::vec3(next());
-      }
-    }
+    for (std::size_t k = 0; k < w * channels; ++k) out[y * w * channels + k] = next();
+  img.samples = std::shared_ptr<const void>(out, out.get());
   return img;
 }
 
@@ -386,13 +378,43 @@ void write_coverage_png(const std::string& path, const Frame& frame) {
   write_png(path, frame.width, frame.height, 1, bytes);
 }
 
-Image read_image(const std::string& path) {
+PackedImage read_packed_image(const std::string& path) {
   const std::string ext = extension_of(path);
   if (ext != ".png" && ext != ".pfm")
     throw InputError(path, 0, "unsupported image type '" + ext + "' (supported: .png, .pfm)");
   const std::vector<unsigned char> file = read_whole_file(path);
   return ext == ".png" ? read_png(path, file) : read_pfm(path, file);
 }
+
+ImageInfo read_image_info(const std::string& path) {
+  const std::string ext = extension_of(path);
+  if (ext != ".png" && ext != ".pfm")
+    throw InputError(path, 0, "unsupported image type '" + ext + "' (supported: .png, .pfm)");
+  // Headers are short: the PNG IHDR ends at byte 33, a PFM header within a
+  // hundred bytes or its tokens are too long anyway.
+  const std::vector<unsigned char> head = read_whole_file(path, 4096);
+  if (ext == ".png") return png_info(path, head.data(), head.size());
+  bool little = true;
+  std::size_t offset = 0;
+  return pfm_info(path, head, &little, &offset);
+}
+
+Image unpack_image(const PackedImage& packed) {
+  Image img;
+  img.width = packed.info.width;
+  img.height = packed.info.height;
+  const std::size_t n = static_cast<std::size_t>(packed.info.pixels());
+  img.rgb.resize(n);
+  img.has_alpha = packed.has_alpha();
+  if (img.has_alpha) img.alpha_mask.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    img.rgb[i] = packed.rgb(i);
+    if (img.has_alpha) img.alpha_mask[i] = packed.covered(i) ? 1 : 0;
+  }
+  return img;
+}
+
+Image read_image(const std::string& path) { return unpack_image(read_packed_image(path)); }
 
 void write_file_atomic(const std::string& path, const void* bytes, std::size_t size) {
   const auto slash = path.find_last_of('/');

@@ -1,8 +1,10 @@
 // Issue 18's papercuts: `diff` reads images as stored and checks their size
 // and memory from the headers before decoding; SHADELAB_ISA names what it
-// accepts when given something else.
+// accepts when given something else; the study figures label their panels
+// and their legends read as words.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -15,6 +17,7 @@
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/image_io.h"
+#include "shadelab/studies.h"
 
 using namespace shadelab;
 using shadelab::testing::run_shell;
@@ -140,4 +143,96 @@ TEST_F(IsaEnv, AnUnknownOrUnsupportedVariantWarnsOnceNamingTheValidOnes) {
   EXPECT_EQ(kernel_isa_from_env("baseline", KernelIsa::avx2), KernelIsa::baseline);
   EXPECT_EQ(kernel_isa_from_env("avx512", KernelIsa::avx2), KernelIsa::avx2);
   EXPECT_EQ(kernel_isa_from_env("AVX2", KernelIsa::avx512), KernelIsa::avx512) << "names are lower case";
+}
+
+// ---------------------------------------------------------------------------
+// Teaching figures explain themselves: labels drawn on every multi-panel
+// figure, legends in words.
+
+namespace {
+
+const glm::vec3 kInk{0.85f};  // the label colour of the study figures
+
+bool row_has_ink(const Image& im, int y, int x0, int x1) {
+  for (int x = std::max(0, x0); x < std::min(im.width, x1); ++x)
+    if (im.rgb[static_cast<std::size_t>(y) * im.width + x] == kInk) return true;
+  return false;
+}
+
+bool band_has_ink(const Image& im, int y0, int y1, int x0, int x1) {
+  for (int y = std::max(0, y0); y < std::min(im.height, y1); ++y)
+    if (row_has_ink(im, y, x0, x1)) return true;
+  return false;
+}
+
+// The legend entries of a study chart (the text right of the plot).
+std::vector<std::string> legend_labels(const std::string& svg) {
+  std::vector<std::string> out;
+  const std::string open = "<text x=\"568\" y=\"";
+  for (std::size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
+    const std::size_t start = svg.find('>', at) + 1;
+    out.push_back(svg.substr(start, svg.find("</text>", start) - start));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(StudyFigures, EveryPanelFigureHasATitleAndLabelsOnIt) {
+  for (const StudyInfo& s : study_list()) {
+    const StudyResult r = run_study(s.name, 1);
+    for (const StudyFigure& f : r.figures) {
+      if (f.image.rgb.empty()) continue;
+      SCOPED_TRACE(s.name + "/" + f.file);
+      // A title line at the top: label ink in the first 13 rows, none of it in a panel.
+      EXPECT_TRUE(band_has_ink(f.image, 0, 13, 0, f.image.width));
+    }
+  }
+}
+
+TEST(StudyFigures, HighlightMotionLabelsEveryRowAndColumn) {
+  const StudyResult r = run_study("highlight-motion", 1);
+  const StudyFigure* fig = nullptr;
+  for (const StudyFigure& f : r.figures)
+    if (f.file == "highlight-motion.png") fig = &f;
+  ASSERT_NE(fig, nullptr);
+  const Image& im = fig->image;
+  // 9 columns x 7 rows of 128-pixel panels, 4 apart: the bare grid is 1192 x 928.
+  const int panel = 128, gap = 4, cols = 9, rows = 7;
+  const int left = im.width - (cols * (panel + gap) + gap), top = im.height - (rows * (panel + gap) + gap);
+  ASSERT_GT(left, 40) << "a band for the row labels";
+  ASSERT_GT(top, 20) << "bands for the title and the column labels";
+  for (int c = 0; c < cols; ++c) {
+    const int x0 = left + gap + c * (panel + gap);
+    EXPECT_TRUE(band_has_ink(im, top - 13, top, x0, x0 + panel)) << "column " << c << " (light angle) has a label";
+  }
+  for (int k = 0; k < rows; ++k) {
+    const int y0 = top + gap + k * (panel + gap);
+    EXPECT_TRUE(band_has_ink(im, y0, y0 + panel, 0, left)) << "row " << k << " (mode, tessellation) has a label";
+  }
+  // The panels themselves carry no label ink: the labels are beside them.
+  EXPECT_FALSE(band_has_ink(im, top + gap, top + gap + panel, left + gap, left + gap + panel));
+}
+
+TEST(StudyFigures, ChartLegendsReadAsWords) {
+  bool saw_motion = false;
+  for (const StudyInfo& s : study_list()) {
+    const StudyResult r = run_study(s.name, 1);
+    for (const StudyFigure& f : r.figures) {
+      if (f.svg.empty()) continue;
+      const std::vector<std::string> legend = legend_labels(f.svg);
+      EXPECT_FALSE(legend.empty()) << f.file;
+      for (const std::string& label : legend) {
+        EXPECT_EQ(label.find("coarse"), std::string::npos) << f.file << ": " << label;
+        EXPECT_EQ(label.find("fine."), std::string::npos) << f.file << ": " << label;
+        for (const char* code : {"gouraud", "phong"}) EXPECT_EQ(label.find(code), std::string::npos) << f.file << ": " << label;
+      }
+      if (f.file == "highlight-motion-peak.svg") {
+        saw_motion = true;
+        for (const char* want : {"exact (ray-cast)", "flat, 16x8", "Gouraud, 16x8", "Phong, 16x8", "Phong, 128x64"})
+          EXPECT_NE(std::find(legend.begin(), legend.end(), want), legend.end()) << want;
+      }
+    }
+  }
+  EXPECT_TRUE(saw_motion);
 }

@@ -16,6 +16,7 @@
 #include <glm/trigonometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "compare/bitmap_font.h"
 #include "shadelab/analytic.h"
 #include "shadelab/convergence.h"
 #include "shadelab/diff.h"
@@ -172,6 +173,58 @@ Image grid(const std::vector<std::vector<Image>>& rows, int gap = 4) {
     y += rh + gap;
   }
   return out;
+}
+
+// ---- figures: labels on the figure itself ----------------------------------
+
+const vec3 kLabelInk{0.85f};
+constexpr int kLabelLine = font::kGlyphHeight + 6;  // one line of 5x7 text with padding
+
+// `panel` with a one-line caption above it ("m = 10", "exact").
+Image caption_above(const Image& panel, const std::string& text) {
+  const int w = std::max(panel.width, font::text_width(text) + 4);
+  Image out = blank(w, panel.height + kLabelLine);
+  font::draw_text(out.rgb, out.width, out.height, (w - font::text_width(text)) / 2, 3, text, kLabelInk);
+  blit(out, panel, (w - panel.width) / 2, kLabelLine);
+  return out;
+}
+
+// A grid (as grid()) with a title line, a label above each column of the
+// first row and one left of each row, so that a teaching figure says what
+// its panels are. Empty label lists leave that side bare.
+Image labelled_grid(const std::vector<std::vector<Image>>& rows, const std::vector<std::string>& row_labels,
+                    const std::vector<std::string>& column_labels, const std::string& title, int gap = 4) {
+  int left = 0;
+  for (const std::string& l : row_labels) left = std::max(left, font::text_width(l) + 2 * gap);
+  const int top = (title.empty() ? 0 : kLabelLine + gap) + (column_labels.empty() ? 0 : kLabelLine);
+  const Image body = grid(rows, gap);
+  int w = left + body.width;
+  w = std::max(w, font::text_width(title) + 2 * gap);
+  Image out = blank(w, top + body.height);
+  blit(out, body, left, top);
+  if (!title.empty()) font::draw_text(out.rgb, out.width, out.height, gap, gap + 3, title, kLabelInk);
+  if (!rows.empty()) {
+    int x = left + gap;
+    for (std::size_t c = 0; c < rows[0].size() && c < column_labels.size(); ++c) {
+      const int pw = rows[0][c].width;
+      const int tw = font::text_width(column_labels[c]);
+      font::draw_text(out.rgb, out.width, out.height, x + (pw - tw) / 2, top - kLabelLine + 3, column_labels[c], kLabelInk);
+      x += pw + gap;
+    }
+  }
+  int y = top + gap;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    int rh = 0;
+    for (const Image& p : rows[r]) rh = std::max(rh, p.height);
+    if (r < row_labels.size()) font::draw_text(out.rgb, out.width, out.height, gap, y + rh / 2 - font::kGlyphHeight / 2, row_labels[r], kLabelInk);
+    y += rh + gap;
+  }
+  return out;
+}
+
+// "flat, 16x8": a mode and a UV sphere's segments x rings, for labels and legends.
+std::string mode_at(Shading mode, int segments, int rings) {
+  return std::string(shading_title(mode)) + ", " + std::to_string(segments) + "x" + std::to_string(rings);
 }
 
 // The heatmap of a - b over both coverages, on a fixed scale.
@@ -364,12 +417,16 @@ void study_highlight_motion(Context& ctx, StudyResult& r) {
   RenderSettings rs = ctx.settings(kMotionSize, kMotionSize, Shading::phong);
   rs.terms = Terms{false, false, true};  // specular only: the highlight alone
   const char* tess[] = {"coarse", "fine"};
+  const int segments[] = {16, 128};
   Scene scenes[] = {make_scene(make_uv_sphere(vec3(0), 1.0f, 16, 8), mat, vec3(0, 0, 3), vec3(0), {}),
                     make_scene(make_uv_sphere(vec3(0), 1.0f, 128, 64), mat, vec3(0, 0, 3), vec3(0), {})};
 
   std::vector<Highlight> truth(kMotionFrames);
   std::vector<std::vector<Highlight>> tracks(6, std::vector<Highlight>(kMotionFrames));
   std::vector<std::vector<Image>> strip(7);
+  std::vector<std::string> row_labels{"exact"}, column_labels;
+  for (int ti = 0; ti < 2; ++ti)
+    for (Shading m : kModes) row_labels.push_back(mode_at(m, segments[ti], segments[ti] / 2));
   r.columns = {"frame", "light_azimuth_deg", "tessellation", "mode", "peak", "centroid_x", "centroid_y"};
   for (int k = 0; k < kMotionFrames; ++k) {
     const double az = motion_azimuth(k);
@@ -377,7 +434,7 @@ void study_highlight_motion(Context& ctx, StudyResult& r) {
     for (Scene& s : scenes) s.lights = {motion_light(az)};
     const Frame t = ctx.truth(AnalyticShape{}, scenes[0], rs);
     truth[static_cast<std::size_t>(k)] = measure_highlight(t);
-    if (in_strip) strip[0].push_back(highlight_panel(t));
+    if (in_strip) strip[0].push_back(highlight_panel(t)), column_labels.push_back(fmt("light %+.0f deg", az));
     row(r, {num(k), num(az), "analytic", "exact", num(truth[k].peak), num(truth[k].cx), num(truth[k].cy)});
     for (int ti = 0; ti < 2; ++ti) {
       for (int mi = 0; mi < 3; ++mi) {
@@ -397,21 +454,24 @@ void study_highlight_motion(Context& ctx, StudyResult& r) {
   put(r, "truth.peak_min", tlo);
   Chart peak{"Peak specular intensity per frame", "light azimuth (degrees)", "peak intensity", {}, {}};
   Chart path{"Highlight centroid, x error against the truth", "light azimuth (degrees)", "centroid x error (pixels)", {}, {}};
-  Series tp{"exact", {}, {}};
+  Series tp{"exact (ray-cast)", {}, {}};
   for (int k = 0; k < kMotionFrames; ++k) tp.x.push_back(motion_azimuth(k)), tp.y.push_back(truth[k].peak);
   peak.series.push_back(tp);
-  path.series.push_back({"exact", tp.x, std::vector<double>(tp.x.size(), 0.0)});  // same colors in both charts
+  path.series.push_back({tp.label, tp.x, std::vector<double>(tp.x.size(), 0.0)});  // same colors in both charts
   for (int ti = 0; ti < 2; ++ti)
     for (int mi = 0; mi < 3; ++mi) {
       const auto& track = tracks[static_cast<std::size_t>(ti * 3 + mi)];
       const std::string key = std::string(tess[ti]) + "." + shading_name(kModes[mi]);
       motion_metrics(r, key, track, truth);
-      Series sp{key, tp.x, {}}, sc{key, tp.x, {}};
+      const std::string label = mode_at(kModes[mi], segments[ti], segments[ti] / 2);
+      Series sp{label, tp.x, {}}, sc{label, tp.x, {}};
       for (int k = 0; k < kMotionFrames; ++k) sp.y.push_back(track[k].peak), sc.y.push_back(track[k].cx - truth[k].cx);
       peak.series.push_back(sp);
       path.series.push_back(sc);
     }
-  r.figures.push_back(png_figure("highlight-motion.png", grid(strip)));
+  r.figures.push_back(png_figure(
+      "highlight-motion.png",
+      labelled_grid(strip, row_labels, column_labels, "Specular highlight as the light moves; rows: mode, sphere segments x rings")));
   r.figures.push_back(svg_figure("highlight-motion-peak.svg", peak));
   r.figures.push_back(svg_figure("highlight-motion-centroid.svg", path));
 }
@@ -459,8 +519,12 @@ void study_triangulation(Context& ctx, StudyResult& r) {
   // compare at a glance.
   double scale = 1.0 / 255.0;
   for (const auto& [a, b] : shown) scale = std::max(scale, compare(a, b).max_abs);
+  std::vector<std::string> modes;
   for (const auto& [a, b] : shown) rows.push_back({to_image(a), to_image(b), heat(a, b, scale)});
-  r.figures.push_back(png_figure("triangulation.png", grid(rows)));
+  for (Shading m : kModes) modes.push_back(shading_title(m));
+  r.figures.push_back(png_figure("triangulation.png",
+                                 labelled_grid(rows, modes, {"forward diagonals", "backward diagonals", "forward vs backward"},
+                                               "4x4 quads, the two ways to split each into triangles")));
 }
 
 // ---- mach-bands ------------------------------------------------------------
@@ -651,7 +715,7 @@ void study_mach_bands(Context& ctx, StudyResult& r) {
   panels.push_back(mark_scanline(truth));
 
   r.columns = {"x", "exact", "flat", "gouraud", "phong", "d2_exact", "d2_flat", "d2_gouraud", "d2_phong", "nearest_edge_px"};
-  const char* names[] = {"exact", "flat", "gouraud", "phong"};
+  const char* names[] = {"exact", "flat", "Gouraud", "Phong"};
   Chart profile{"Luminance along row " + std::to_string(kMachRow) + " (dashed: projected edges)", "x (pixels)", "luminance", {}, edges};
   Chart kinks{"|second difference| along the row: kinks sit on edges", "x (pixels)", "|L(x-1) - 2L(x) + L(x+1)|", {}, edges};
   for (int k = 0; k < 4; ++k) profile.series.push_back({names[k], {}, {}});
@@ -666,7 +730,11 @@ void study_mach_bands(Context& ctx, StudyResult& r) {
     int j = 0;
     for (int k : {0, 2, 3}) kinks.series[j].x.push_back(x + 0.5), kinks.series[j++].y.push_back(std::abs(sd[k][x]));
   }
-  r.figures.push_back(png_figure("mach-bands.png", grid({panels})));
+  std::vector<std::string> names_shown;
+  for (Shading m : kModes) names_shown.push_back(shading_title(m));
+  names_shown.push_back("exact");
+  r.figures.push_back(png_figure("mach-bands.png", labelled_grid({panels}, {}, names_shown,
+                                                                 "Row " + std::to_string(kMachRow) + " marked: its profile is charted")));
   r.figures.push_back(svg_figure("mach-bands-profile.svg", profile));
   r.figures.push_back(svg_figure("mach-bands-kinks.svg", kinks));
 }
@@ -776,7 +844,11 @@ void study_normal_length(Context& ctx, StudyResult& r) {
   r.columns = {"part", "param", "quantity", "value"};
   Image map = normal_length_triangle(ctx, r);
   std::vector<Image> sphere = normal_length_sphere(ctx, r);
-  r.figures.push_back(png_figure("normal-length.png", grid({{map}, sphere})));
+  const char* captions[] = {"Phong, renormalized", "Phong, not renormalized", "difference from exact"};
+  for (std::size_t i = 0; i < sphere.size() && i < std::size(captions); ++i) sphere[i] = caption_above(sphere[i], captions[i]);
+  r.figures.push_back(png_figure("normal-length.png", labelled_grid({{caption_above(map, "1 - |n| of the interpolated normal")}, sphere},
+                                                                    {"one triangle", "sphere 16x8"}, {},
+                                                                    "Interpolated normals are shorter than 1")));
 }
 
 // ---- grazing ---------------------------------------------------------------
@@ -950,7 +1022,7 @@ std::pair<Chart, std::vector<Image>> grazing_shininess(Context& ctx, StudyResult
                        {PointLight{vec3(3, 4, 5), vec3(1.0f), vec3(1, 0, 0)}});
   const float ms[] = {0, 1e-4f, 1e-2f, 0.1f, 0.5f, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 1e4f};
   Chart c{"Specular-only sphere against shininess m", "log10 m", "intensity",
-          {{"phong mean", {}, {}}, {"exact mean", {}, {}}, {"phong peak", {}, {}}, {"exact peak", {}, {}}}, {}};
+          {{"Phong, mean", {}, {}}, {"exact, mean", {}, {}}, {"Phong, peak", {}, {}}, {"exact, peak", {}, {}}}, {}};
   std::vector<Image> panels;
   const RenderSettings rs = ctx.settings(kGrazeSize, kGrazeSize, Shading::phong);
   double prev_mean = 2, max_rise = 0, mean0 = 0, mean_tiny = 0;
@@ -993,7 +1065,12 @@ void study_grazing(Context& ctx, StudyResult& r) {
   grazing_back_faces(ctx, r);
   grazing_light_on_surface(ctx, r);
   auto [shininess, strip] = grazing_shininess(ctx, r);
-  r.figures.push_back(png_figure("grazing.png", grid({strip, sphere})));
+  const char* shown_m[] = {"m = 0", "m = 1", "m = 10", "m = 100", "m = 1000", "m = 10000"};
+  for (std::size_t i = 0; i < strip.size() && i < std::size(shown_m); ++i) strip[i] = caption_above(strip[i], shown_m[i]);
+  const char* beyond[] = {"exact", "flat", "Gouraud", "Phong"};
+  for (std::size_t i = 0; i < sphere.size() && i < std::size(beyond); ++i) sphere[i] = caption_above(sphere[i], beyond[i]);
+  r.figures.push_back(png_figure("grazing.png", labelled_grid({strip, sphere}, {"Phong, shininess", "terminator (blue: n.l < 0)"}, {},
+                                                              "Grazing light: shininess, and light beyond the terminator")));
   r.figures.push_back(svg_figure("grazing-terminator.svg", terminator));
   r.figures.push_back(svg_figure("grazing-shininess.svg", shininess));
 }
@@ -1020,7 +1097,7 @@ void study_perspective(Context& ctx, StudyResult& r) {
   RenderSettings rs = ctx.settings(kPerspW, kPerspH, Shading::phong);
   const Frame truth = ctx.truth(plane, perspective_scene(1), rs);
   Chart c{"RMSE against the exact plane", "log2 subdivisions", "RMSE",
-          {{"gouraud correct", {}, {}}, {"gouraud affine", {}, {}}, {"phong correct", {}, {}}, {"phong affine", {}, {}}}, {}};
+          {{"Gouraud, perspective-correct", {}, {}}, {"Gouraud, affine", {}, {}}, {"Phong, perspective-correct", {}, {}}, {"Phong, affine", {}, {}}}, {}};
   std::vector<std::vector<Image>> rows;
   for (int subdiv : {1, 2, 4, 8, 16}) {
     const Scene s = perspective_scene(subdiv);
@@ -1052,7 +1129,10 @@ void study_perspective(Context& ctx, StudyResult& r) {
         rows.push_back({to_image(good), to_image(affine), heat(affine, good, std::max(dd.max_abs, 1e-3))});
     }
   }
-  r.figures.push_back(png_figure("perspective.png", grid(rows)));
+  r.figures.push_back(png_figure("perspective.png",
+                                 labelled_grid(rows, {"Phong, 1 quad", "Gouraud, 4x4 quads"},
+                                               {"perspective-correct", "affine (screen space)", "affine vs correct"},
+                                               "Interpolation on a plane seen at an angle")));
   r.figures.push_back(svg_figure("perspective-rmse.svg", c));
 }
 

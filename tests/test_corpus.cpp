@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "corpus/black_png.h"
+#include "black_png.h"
 #include "corpus/run_cli.h"
 #include "scratch.h"
 #include "shadelab/error.h"

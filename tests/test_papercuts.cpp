@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli_shell.h"
-#include "corpus/black_png.h"
+#include "black_png.h"
 #include "illumination/shade_kernel.h"
 #include "scratch.h"
 #include "shadelab/diff.h"

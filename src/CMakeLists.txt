@@ -52,6 +52,7 @@ add_library(shadelab_core
   illumination/registry.cpp
   illumination/model_params.cpp
   illumination/plugin_loader.cpp
+  core/isa_env.cpp
   pipeline/vertex_stage.cpp
   pipeline/clipper.cpp
   pipeline/triangle_setup.cpp
@@ -68,6 +69,7 @@ add_library(shadelab_core
   compare/diff.cpp
   compare/convergence.cpp
   compare/bench_sweep.cpp
+  compare/bench_merge.cpp
   compare/svg_chart.cpp
   compare/contact_sheet.cpp
   compare/budget.cpp
@@ -87,6 +89,7 @@ add_executable(shadelab
   cli/main.cpp
   cli/cli_common.cpp
   cli/scene_flags.cpp
+  cli/limit_flags.cpp
   cli/render_command.cpp
   cli/gen_command.cpp
   cli/diff_command.cpp

@@ -36,6 +36,26 @@ target_link_libraries(shadelab_core
   PRIVATE $<BUILD_INTERFACE:shadelab_flags> tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json
           PkgConfig::STB OpenMP::OpenMP_CXX)
 
+# `shadelab serve`: the HTTP server and its compiled-in page (src/serve/page/*).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB SHADELAB_PAGE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/page/*)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp "-DFILES=${SHADELAB_PAGE_FILES}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+  DEPENDS ${SHADELAB_PAGE_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+  COMMENT "Embedding the serve page" VERBATIM)
+add_library(shadelab_serve STATIC
+  serve/model_dir.cpp
+  serve/render_queue.cpp
+  serve/json_members.cpp
+  serve/render_request.cpp
+  serve/api.cpp
+  serve/http_server.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
+)
+target_include_directories(shadelab_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_serve PUBLIC shadelab::core PkgConfig::HTTPLIB PRIVATE shadelab_flags nlohmann_json::nlohmann_json)
+
 # The command-line tool on top of the library.
 add_executable(shadelab
   cli/main.cpp
@@ -48,9 +68,10 @@ add_executable(shadelab
   cli/bench_command.cpp
   cli/compare_command.cpp
   cli/study_command.cpp
+  cli/serve_command.cpp
 )
 target_include_directories(shadelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab PRIVATE shadelab::core shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shadelab PRIVATE shadelab::core shadelab_serve shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Install: `find_package(shadelab)` then link shadelab::core.
 include(CMakePackageConfigHelpers)

@@ -26,6 +26,8 @@ std::uint8_t to_byte(float v);
 
 // Writes by extension: .png, .pfm or .hdr. Throws OutputError.
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb);
+// The bytes of the PNG write_color writes for `rgb` (8-bit RGB). Throws OutputError.
+std::vector<unsigned char> encode_png(int width, int height, const std::vector<glm::vec3>& rgb);
 // Depth as a one-channel PFM ("Pf"), window depth in [0,1].
 void write_depth_pfm(const std::string& path, const Frame& frame);
 // Color with coverage as alpha in one RGBA PNG (alpha 255 = covered), the

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   shadelab::cli::add_bench_command(app, exit_code);
   shadelab::cli::add_compare_command(app, exit_code);
   shadelab::cli::add_study_command(app, exit_code);
+  shadelab::cli::add_serve_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

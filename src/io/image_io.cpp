@@ -342,16 +342,25 @@ std::uint8_t to_byte(float v) {
   return static_cast<std::uint8_t>(std::lround(v * 255.0f));
 }
 
+std::vector<unsigned char> encode_png(int width, int height, const std::vector<glm::vec3>& rgb) {
+  check_buffer("PNG", width, height, rgb.size());
+  std::vector<unsigned char> bytes(rgb.size() * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = to_byte(rgb[i][c]);
+  std::vector<unsigned char> encoded;
+  if (!stbi_write_png_to_func(append_to_vector, &encoded, width, height, 3, bytes.data(), width * 3))
+    throw OutputError("PNG encoding failed");
+  return encoded;
+}
+
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb) {
   const std::string ext = extension_of(path);
   if (ext != ".png" && ext != ".pfm" && ext != ".hdr")
     throw OutputError(path + ": unsupported image type '" + ext + "' (supported: .png, .pfm, .hdr)");
   check_buffer(path, width, height, rgb.size());
   if (ext == ".png") {
-    std::vector<unsigned char> bytes(rgb.size() * 3);
-    for (std::size_t i = 0; i < rgb.size(); ++i)
-      for (int c = 0; c < 3; ++c) bytes[i * 3 + c] = to_byte(rgb[i][c]);
-    write_png(path, width, height, 3, bytes);
+    const std::vector<unsigned char> encoded = encode_png(width, height, rgb);
+    write_file_atomic(path, encoded.data(), encoded.size());
   } else if (ext == ".pfm") {
     write_pfm(path, "PF", width, height, 3, [&](std::string& out, std::size_t i) {
       put_f32_le(out, rgb[i].r);

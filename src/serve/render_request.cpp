@@ -1,0 +1,99 @@
+#include "serve/render_request.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/suggest.h"
+#include "serve/http_error.h"
+#include "serve/json_members.h"
+#include "shadelab/error.h"
+
+namespace shadelab::serve {
+namespace {
+
+using nlohmann::json;
+
+// Error messages name the body as the scene parser's do: "request:LINE: ...".
+constexpr const char* kBodyName = "request";
+
+[[noreturn]] void bad(const std::string& what) { throw HttpError(400, what); }
+
+void read_extras(const json& root, RenderRequest& r, int max_level) {
+  if (auto it = root.find("shape"); it != root.end()) {
+    if (!it->is_string()) bad("shape must be a string like \"sphere:0,0,0,1\", got " + std::string(it->type_name()));
+    try {
+      r.shape = parse_shape(it->get<std::string>());
+    } catch (const UsageError& e) {
+      bad(std::string("shape: ") + e.what());
+    }
+  }
+  if (auto it = root.find("level"); it != root.end()) {
+    if (!r.shape) bad("level tessellates the analytic shape; it needs \"shape\"");
+    const double v = it->is_number() ? it->get<double>() : -1.0;
+    if (!(v >= 3 && v <= max_level && v == std::floor(v)))
+      bad("level must be an integer in [3, " + std::to_string(max_level) + "], got " + it->dump());
+    r.level = static_cast<int>(v);
+  }
+  if (auto it = root.find("output"); it != root.end()) {
+    const std::string v = it->is_string() ? it->get<std::string>() : it->dump();
+    if (v == "mesh") r.output = Output::mesh;
+    else if (v == "exact") r.output = Output::exact;
+    else if (v == "heatmap") r.output = Output::heatmap;
+    else {
+      const std::string hint = closest_match(v, {"mesh", "exact", "heatmap"});
+      bad("output must be \"mesh\", \"exact\" or \"heatmap\", got " + it->dump() +
+          (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    }
+    if (r.output != Output::mesh && !r.shape) bad("output \"" + v + "\" compares with the analytic shape; it needs \"shape\"");
+  }
+  if (auto it = root.find("heatmap_scale"); it != root.end()) {
+    const double v = it->is_number() ? it->get<double>() : -1.0;
+    if (!(v > 0 && std::isfinite(v))) bad("heatmap_scale must be a number > 0, got " + it->dump());
+    r.heatmap_scale = v;
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& extra_keys() {
+  static const std::vector<std::string> keys = {"shape", "level", "output", "heatmap_scale"};
+  return keys;
+}
+
+RenderRequest parse_render_request(const std::string& body, const ModelDir& models, int max_level) {
+  RenderRequest r;
+  const std::optional<StrippedJson> stripped = strip_members(body, extra_keys());
+  try {
+    if (!stripped) {
+      parse_scene_json_text(body, kBodyName);  // names the syntax error with its line
+      bad("the request body must be one JSON object");
+    }
+    for (std::size_t i = 0; i < stripped->found.size(); ++i)
+      if (std::count(stripped->found.begin(), stripped->found.end(), stripped->found[i]) > 1)
+        bad("key '" + stripped->found[i] + "' given twice");
+    r.spec = parse_scene_json_text(stripped->text, kBodyName);
+  } catch (const InputError& e) {
+    bad(e.what());
+  } catch (const UsageError& e) {
+    bad(e.what());
+  }
+  read_extras(json::parse(body), r, max_level);
+
+  if (r.spec.model) {
+    if (r.shape) bad("give either \"model\" or \"shape\", not both");
+    const std::string name = *r.spec.model;
+    const std::optional<std::string> path = models.path_of(name);
+    if (!path) {
+      if (models.root().empty()) bad("model '" + name + "': the server was started without --models DIR");
+      const std::string hint = closest_match(name, models.names());
+      bad("model '" + name + "' is not one of the models of --models (GET /api/models lists them)" +
+          (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    }
+    r.spec.model = *path;
+  }
+  return r;
+}
+
+}  // namespace shadelab::serve

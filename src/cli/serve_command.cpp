@@ -4,6 +4,8 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <atomic>
+#include <chrono>
 #include <iostream>
 #include <thread>
 
@@ -71,13 +73,20 @@ int run(const ServeArgs& a) {
   const std::string shown = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
   std::cout << "shadelab serve: open http://" << shown << ":" << port << "/  (Ctrl-C stops)" << std::endl;
 
+  // httplib's stop() does nothing before listening has begun, so a signal
+  // that arrives that early is answered by stopping until run() returns.
+  std::atomic<bool> finished{false};
   std::thread watcher([&] {
     int sig = 0;
     sigwait(&stop_signals, &sig);
-    server.stop();
+    while (!finished) {
+      server.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   });
   const bool ok = server.run();
-  // run() also returns when listening fails; wake the watcher either way.
+  finished = true;
+  // run() also returns when listening fails: wake a watcher still waiting.
   pthread_kill(watcher.native_handle(), SIGTERM);
   watcher.join();
   std::cerr << "shadelab serve: stopped\n";

@@ -1,8 +1,12 @@
 #include "serve/http_server.h"
 
+#include <dirent.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "serve/page_assets.h"
 
@@ -25,6 +29,32 @@ bool local_host_header(const std::string& host) {
   if (!name.empty() && name.front() == '[') name = name.substr(0, name.find(']') + 1);
   else name = name.substr(0, name.find(':'));
   return name == "localhost" || name == "127.0.0.1" || name == "[::1]";
+}
+
+// cpp-httplib 0.11 listens with a backlog of 5 (compiled into the Debian
+// library). A burst of connections then overflows the accept queue, the
+// kernel falls back to SYN cookies, and some clients get a connection reset
+// instead of an answer (seen with 200 concurrent requests). listen() on a
+// socket that already listens only sets a new backlog: find the server's
+// listening socket on `port` among this process's descriptors and widen it.
+void widen_backlog(int port) {
+  DIR* d = ::opendir("/proc/self/fd");
+  if (!d) return;
+  while (const dirent* e = ::readdir(d)) {
+    const int fd = std::atoi(e->d_name);
+    if (fd <= 2) continue;
+    int listening = 0;
+    socklen_t len = sizeof listening;
+    if (::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || !listening) continue;
+    sockaddr_storage addr{};
+    socklen_t alen = sizeof addr;
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0) continue;
+    const int p = addr.ss_family == AF_INET    ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
+                  : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                                               : -1;
+    if (p == port) ::listen(fd, SOMAXCONN);
+  }
+  ::closedir(d);
 }
 
 }  // namespace
@@ -99,8 +129,9 @@ HttpServer::~HttpServer() = default;
 
 int HttpServer::bind(const std::string& host, int port) {
   impl_->loopback = is_loopback_host(host);
-  if (port == 0) return impl_->server.bind_to_any_port(host);
-  return impl_->server.bind_to_port(host, port) ? port : -1;
+  const int bound = port == 0 ? impl_->server.bind_to_any_port(host) : impl_->server.bind_to_port(host, port) ? port : -1;
+  if (bound > 0) widen_backlog(bound);
+  return bound;
 }
 
 bool HttpServer::run() { return impl_->server.listen_after_bind(); }

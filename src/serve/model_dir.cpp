@@ -42,7 +42,7 @@ ModelDir::ModelDir(const std::string& dir) {
       ec.clear();
       continue;
     }
-    paths_.emplace(fs::relative(p, root).generic_string(), target.string());
+    paths_.emplace(p.lexically_relative(root).generic_string(), target.string());  // the name as listed, not the target
     if (paths_.size() >= kMaxModels) break;
   }
 }

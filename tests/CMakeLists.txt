@@ -67,3 +67,9 @@ else()
     set_tests_properties(FuzzReplay.${name} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+# `shadelab serve` in headless Chromium (tests/browser, puppeteer-core):
+# every control of the page; skips with a message without Chromium or node.
+add_test(NAME Browser.ServePage
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:shadelab> ${CMAKE_CURRENT_BINARY_DIR}/serve-page.png)
+set_tests_properties(Browser.ServePage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -28,7 +28,14 @@ std::string number(double v) {
   return buf;
 }
 
-std::string vec_text(glm::vec3 v) { return number(v.x) + "," + number(v.y) + "," + number(v.z); }
+// Nine significant digits give back the same float: a command line built
+// from these headers renders with exactly the server's camera.
+std::string exact(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
+  return buf;
+}
+std::string vec_text(glm::vec3 v) { return exact(v.x) + "," + exact(v.y) + "," + exact(v.z); }
 
 // Triangles tessellate() makes at `level`, at most (sphere level x level/2
 // quads, torus level x level/2, plane level x level), known before building it.
@@ -183,6 +190,8 @@ ApiReply Api::render(const std::string& body) const {
     reply.headers.emplace_back("X-Shadelab-Mode", shading_name(rs.settings.shading));
     reply.headers.emplace_back("X-Shadelab-Eye", vec_text(scene.camera.eye));
     reply.headers.emplace_back("X-Shadelab-Target", vec_text(scene.camera.target));
+    reply.headers.emplace_back("X-Shadelab-Near", exact(scene.camera.near));
+    reply.headers.emplace_back("X-Shadelab-Far", exact(scene.camera.far));
     reply.headers.emplace_back("X-Shadelab-Size", std::to_string(rs.settings.width) + "x" + std::to_string(rs.settings.height));
     return reply;
   } catch (const HttpError& e) {

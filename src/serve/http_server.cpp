@@ -98,7 +98,7 @@ HttpServer::HttpServer(const Api& api, int http_threads) : impl_(new Impl{api, {
   for (const PageAsset& a : page_assets()) {
     auto serve_asset = [a](const httplib::Request&, httplib::Response& res) {
       res.set_header("Content-Security-Policy",
-                     "default-src 'self'; img-src 'self' blob: data:; connect-src 'self'; style-src 'self'; script-src 'self'");
+                     "default-src 'self'; img-src 'self' blob: data:; connect-src 'self' blob:; style-src 'self'; script-src 'self'");
       res.set_content(std::string(a.bytes), std::string(a.content_type));
     };
     s.Get(std::string(a.path), serve_asset);

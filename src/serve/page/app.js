@@ -12,7 +12,7 @@ const DEFAULTS = {
   lighting: "blinn-phong", terms: "specular",
   ka: 0.1, kd: 0.7, ks: 0.6, m: 40, ia: 1,
   l1t: "point", l1p: [3, 4, 5], l1c: "#ffffff",
-  l2t: "directional", l2p: [-1, -0.25, 0.8], l2c: "#404d66",
+  l2t: "directional", l2p: [-1, -0.2, 0.8], l2c: "#404d66",
   eye: null, target: null,
 };
 const LIGHT_TYPES = ["point", "directional", "spot", "off"];
@@ -21,6 +21,8 @@ let info = null;          // GET /api/models
 let state = null;
 let framed = null;        // {eye, target} the server framed (before any orbit)
 let inFlight = false, stale = false, inputTime = 0;
+let shownState = null;    // the encoded state the panels show
+let shownCamera = null;   // the camera the server resolved for them: {eye, target, near, far} as text
 const shown = [];         // what the panels display: {label, request, blobUrl, headers}
 const stats = { generations: 0, latencies: [], errors: 0 };
 const el = (id) => document.getElementById(id);
@@ -116,7 +118,8 @@ async function renderOne(panel) {
   }
   const h = (k) => res.headers.get("X-Shadelab-" + k);
   return { ...panel, blob: await res.blob(), triangles: Number(h("Triangles")), ms: Number(h("Ms")),
-           rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target") };
+           rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target"),
+           near: h("Near"), far: h("Far") };
 }
 
 function caption(p, all) {
@@ -141,6 +144,9 @@ async function update() {
     await Promise.all(urls.map((u) => new Promise((ok, bad) => { const i = new Image(); i.onload = ok; i.onerror = bad; i.src = u; })));
     if (!framed && results[0].eye) framed = { eye: results[0].eye.split(",").map(Number), target: results[0].target.split(",").map(Number) };
     showPanels(results, urls);
+    shownState = encodeState(s);
+    shownCamera = { eye: results[0].eye, target: results[0].target, near: results[0].near, far: results[0].far };
+    updateCommand(s);
     stats.generations++;
     stats.latencies.push(performance.now() - t0);
     setStatus(results.length + " panels · " + results.reduce((a, r) => a + r.ms, 0).toFixed(1) + " ms of rendering", false);
@@ -313,7 +319,10 @@ function sceneFlags(s) {
   const lights = lightsOf(s);
   if (lights.length) for (const l of lights) flags.push("--light", lightFlag(l));
   else flags.push("--light", "dir:0,0,1:0,0,0");
-  if (s.eye && s.target) flags.push("--eye", vec(s.eye), "--target", vec(s.target));
+  // The camera exactly as the server resolved it (a mesh file is framed by
+  // its own bounds, the analytic shape by its box: they differ).
+  if (shownCamera) flags.push("--eye", shownCamera.eye, "--target", shownCamera.target, "--near", shownCamera.near, "--far", shownCamera.far);
+  else if (s.eye && s.target) flags.push("--eye", vec(s.eye), "--target", vec(s.target));
   for (const p of (modelInfo(s.lighting) || { params: [] }).params) flags.push("--param", p.name + "=" + num(s.params[p.name] ?? p.default));
   return flags;
 }
@@ -427,5 +436,6 @@ async function start() {
 }
 
 // For tests and the latency benchmark.
-window.shadelab = { get state() { return state; }, stats, panels: () => shown.map((p) => ({ kind: p.kind, label: p.label, request: p.request })), commandFor: () => commandFor(state) };
+window.shadelab = { get state() { return state; }, stats,
+  settled: () => !inFlight && !stale && state !== null && shownState === encodeState(state), panels: () => shown.map((p) => ({ kind: p.kind, label: p.label, request: p.request })), commandFor: () => commandFor(state) };
 start().catch((e) => setStatus("could not start: " + e, true));

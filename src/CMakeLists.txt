@@ -47,6 +47,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 add_library(shadelab_serve STATIC
   serve/model_dir.cpp
   serve/render_queue.cpp
+  serve/frame_cache.cpp
   serve/json_members.cpp
   serve/render_request.cpp
   serve/api.cpp

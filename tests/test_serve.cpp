@@ -41,9 +41,9 @@ constexpr const char* kCubeObj =
 constexpr const char* kSecretObj = "# outside --models\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
 // A small scene every render test uses (64x48 keeps 200 renders quick).
-std::string scene_body(const std::string& mode, const std::string& extra = "") {
+std::string scene_body(const std::string& mode, const std::string& extra = "", int shininess = 40) {
   return R"({"image": {"width": 64, "height": 48}, "shading": {"mode": ")" + mode +
-         R"("}, "material": {"kd": [0.8, 0.3, 0.2], "ks": 0.6, "shininess": 40},
+         R"("}, "material": {"kd": [0.8, 0.3, 0.2], "ks": 0.6, "shininess": )" + std::to_string(shininess) + R"(},
   "lights": [{"type": "point", "position": [3, 4, 5], "color": 1}])" + extra + "}";
 }
 
@@ -356,42 +356,56 @@ TEST_F(Serve, PngEqualsShadelabRenderOfTheSameScene) {
   }
 }
 
+// Run without the frame cache (every request renders) and with it (requests
+// share frames): either way each answer is the serial render of its body.
 TEST_F(Serve, TwoHundredConcurrentRequestsAre200Or503AndMatchSerialRenders) {
-  shadelab::serve::ServeLimits l = small_limits();
-  l.time_budget = std::chrono::milliseconds(60000);
-  TestServer s("", l, 16);
-  const std::vector<std::string> bodies = {scene_body("flat"), scene_body("gouraud"), scene_body("phong"),
-                                           scene_body("phong", R"(, "shape": "sphere:0,0,0,1", "level": 10, "output": "heatmap")")};
-  std::vector<std::string> serial;
-  for (const std::string& b : bodies) {
-    const auto r = s.client().Post("/api/render", b, "application/json");
-    ASSERT_TRUE(r);
-    ASSERT_EQ(r->status, 200) << r->body;
-    serial.push_back(r->body);
+  for (const std::size_t cache : {std::size_t{0}, std::size_t{64} << 20}) {
+    shadelab::serve::ServeLimits l = small_limits();
+    l.time_budget = std::chrono::milliseconds(60000);
+    l.cache_bytes = cache;
+    TestServer s("", l, 16);
+    std::vector<std::string> bodies;
+    for (const char* m : {"flat", "gouraud", "phong"})
+      for (int shininess : {10, 40})
+        bodies.push_back(scene_body(m, R"(, "shape": "sphere:0,0,0,1", "level": 10, "output": "heatmap")", shininess));
+    for (const char* m : {"flat", "gouraud"}) bodies.push_back(scene_body(m));
+    std::vector<std::string> serial;
+    {
+      // The references come from a server of their own, so the flood below
+      // finds none of them in its cache.
+      TestServer ref("", l, 16);
+      for (const std::string& b : bodies) {
+        const auto r = ref.client().Post("/api/render", b, "application/json");
+        ASSERT_TRUE(r);
+        ASSERT_EQ(r->status, 200) << r->body;
+        serial.push_back(r->body);
+      }
+    }
+    constexpr int kRequests = 200;
+    std::vector<int> status(kRequests, -1);
+    std::vector<std::string> body(kRequests);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kRequests; ++i)
+      threads.emplace_back([&, i] {
+        const auto r = s.client().Post("/api/render", bodies[i % bodies.size()], "application/json");
+        if (r) status[i] = r->status, body[i] = r->body;
+        else body[i] = "no answer: " + httplib::to_string(r.error());
+      });
+    for (auto& t : threads) t.join();
+    std::map<int, int> counts;
+    for (int i = 0; i < kRequests; ++i) {
+      ++counts[status[i]];
+      if (status[i] == 200) EXPECT_EQ(body[i], serial[i % bodies.size()]) << "request " << i << " got another image";
+      else EXPECT_EQ(status[i], 503) << "request " << i << ": " << body[i];
+    }
+    EXPECT_EQ(counts[200] + counts[503], kRequests) << "some requests got no answer (-1) or another status";
+    EXPECT_GT(counts[200], 0);
+    std::cout << "[ INFO     ] 200 concurrent, cache " << cache << " bytes: " << counts[200] << " x 200, " << counts[503]
+              << " x 503\n";
+    const auto after = s.client().Get("/api/models");
+    ASSERT_TRUE(after);
+    EXPECT_EQ(after->status, 200);
   }
-  constexpr int kRequests = 200;
-  std::vector<int> status(kRequests, -1);
-  std::vector<std::string> body(kRequests);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < kRequests; ++i)
-    threads.emplace_back([&, i] {
-      const auto r = s.client().Post("/api/render", bodies[i % bodies.size()], "application/json");
-      if (r) status[i] = r->status, body[i] = r->body;
-      else body[i] = "no answer: " + httplib::to_string(r.error());
-    });
-  for (auto& t : threads) t.join();
-  std::map<int, int> counts;
-  for (int i = 0; i < kRequests; ++i) {
-    ++counts[status[i]];
-    if (status[i] == 200) EXPECT_EQ(body[i], serial[i % bodies.size()]) << "request " << i << " got another image";
-    else EXPECT_EQ(status[i], 503) << "request " << i << ": " << body[i];
-  }
-  EXPECT_EQ(counts[200] + counts[503], kRequests) << "some requests got no answer (-1) or another status";
-  EXPECT_GT(counts[200], 0);
-  std::cout << "[ INFO     ] 200 concurrent: " << counts[200] << " x 200, " << counts[503] << " x 503\n";
-  const auto after = s.client().Get("/api/models");
-  ASSERT_TRUE(after);
-  EXPECT_EQ(after->status, 200);
 }
 
 namespace {

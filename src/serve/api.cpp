@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "serve/frame_cache.h"
 #include "serve/http_error.h"
 #include "serve/render_request.h"
 #include "shadelab/contact_sheet.h"
@@ -83,7 +84,7 @@ ApiReply error_reply(int status, const std::string& message) {
 }
 
 Api::Api(ModelDir models, ServeLimits limits, int threads, RenderQueue& queue)
-    : models_(std::move(models)), limits_(limits), threads_(threads), queue_(queue) {}
+    : models_(std::move(models)), limits_(limits), threads_(threads), queue_(queue), cache_(limits.cache_bytes) {}
 
 ApiReply Api::models() const {
   json illum = json::array();
@@ -157,23 +158,42 @@ ApiReply Api::render(const std::string& body) const {
     if (!slot) throw HttpError(503, "the server is busy (render queue full); try again");
     check_budget(deadline, "rendering");
 
-    Renderer renderer(rs.settings);
-    Rendered out;
+    // Cache keys: the body as parsed (keys sorted), minus what does not
+    // change the frame. The exact render does not depend on the mode (except
+    // mask) nor on the tessellation level.
+    json key = json::parse(body);
+    key.erase("output");
+    key.erase("heatmap_scale");
+    const std::string mesh_key = "mesh " + key.dump();
+    key.erase("level");
+    key["shading"]["mode"] = rs.settings.shading == Shading::mask ? "mask" : "lit";
+    const std::string exact_key = "exact " + key.dump();
+
     ApiReply reply;
     reply.content_type = "image/png";
-    if (req.output != Output::exact) out = timed_render(renderer, scene, rs.settings);
-    if (req.shape) {
+    std::shared_ptr<const CachedFrame> mesh, truth;
+    if (req.output != Output::exact && !(mesh = cache_.get(mesh_key))) {
+      Renderer renderer(rs.settings);
+      const Rendered r = timed_render(renderer, scene, rs.settings);
+      mesh = std::make_shared<CachedFrame>(CachedFrame{r.image, r.coverage, r.ms});
+      cache_.put(mesh_key, mesh);
+    }
+    if (req.shape && !(truth = cache_.get(exact_key))) {
       check_budget(deadline, "the exact render");
       const auto t0 = Clock::now();
-      Frame truth;
-      render_analytic(*req.shape, scene, rs.settings, truth);
-      const double exact_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      if (req.output == Output::exact) {
-        out = {image_of(truth), {}, exact_ms};
-      } else {
-        check_budget(deadline, "the error measurement");
-        const DiffResult d = diff_images(out.image, image_of(truth), out.coverage,
-                                         Coverage(truth.coverage.begin(), truth.coverage.end()));
+      Frame f;
+      render_analytic(*req.shape, scene, rs.settings, f);
+      truth = std::make_shared<CachedFrame>(CachedFrame{image_of(f), Coverage(f.coverage.begin(), f.coverage.end()),
+                                                        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()});
+      cache_.put(exact_key, truth);
+    }
+    Rendered out;
+    if (req.output == Output::exact) {
+      out = {truth->image, {}, truth->ms};
+    } else {
+      out = {mesh->image, {}, mesh->ms};
+      if (req.shape) {
+        const DiffResult d = diff_images(mesh->image, truth->image, mesh->coverage, truth->coverage);
         reply.headers.emplace_back("X-Shadelab-Rmse", number(d.rmse));
         reply.headers.emplace_back("X-Shadelab-Max-Error", number(d.max_abs));
         if (req.output == Output::heatmap) {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "serve/frame_cache.h"
 #include "serve/model_dir.h"
 #include "serve/render_queue.h"
 #include "shadelab/limits.h"
@@ -23,6 +24,7 @@ struct ServeLimits {
   std::size_t max_query_bytes = 2048;
   int max_level = 1024;                      // tessellation level of a shape
   std::chrono::milliseconds time_budget{10000};  // per request, waiting included
+  std::size_t cache_bytes = 64u << 20;       // recent frames kept (frame_cache.h); 0: none
 
   static Limits server_scene_limits() {
     Limits l;
@@ -54,6 +56,7 @@ class Api {
   ServeLimits limits_;
   int threads_;
   RenderQueue& queue_;
+  mutable FrameCache cache_;  // a slider step's panels share their renders
 };
 
 }  // namespace shadelab::serve

@@ -1,0 +1,49 @@
+// Input-to-panels latency of the serve page, through the browser: a key on
+// the m slider, until every panel shows the new state (the page's own
+// stats: performance.now() at the input event to the last panel decoded).
+// A benchmark, not a test: it prints numbers and asserts nothing.
+//   node latency_bench.js SHADELAB_BINARY [ROUNDS]
+"use strict";
+const path = require("path");
+const { startServer, openPage } = require("./harness.js");
+
+const shadelab = path.resolve(process.argv[2] || "");
+const rounds = Number(process.argv[3] || 30);
+
+function summary(ms) {
+  const s = [...ms].sort((a, b) => a - b);
+  const q = (f) => s[Math.min(s.length - 1, Math.floor(f * s.length))];
+  return "median " + q(0.5).toFixed(1) + " ms, p90 " + q(0.9).toFixed(1) + " ms, min " + s[0].toFixed(1) + " ms (n=" + s.length + ")";
+}
+
+async function main() {
+  const server = await startServer(shadelab);
+  const { browser, page } = await openPage(server.url);
+  const settled = () => page.waitForFunction(() => window.shadelab.settled(), { timeout: 60000, polling: "raf" });
+  for (const [label, hash] of [["sphere, 7 panels (3 modes + exact + 3 heatmaps)", "#size=480x360"],
+                               ["model torus.obj, 3 panels", "#size=480x360&src=model&model=torus.obj"]]) {
+    await page.goto("about:blank");
+    await page.goto(server.url + hash, { waitUntil: "load" });
+    await settled();
+    await page.focus("#m");
+    const single = [];
+    for (let i = 0; i < rounds; i++) {
+      await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
+      await settled();
+      single.push(await page.evaluate(() => window.shadelab.stats.latencies.at(-1)));
+    }
+    // A slider held down: a key every 16 ms for a second; how long after the
+    // last input the panels show it, and how many states were shown at all.
+    const shownBefore = await page.evaluate(() => window.shadelab.stats.generations);
+    for (let i = 0; i < 60; i++) { await page.keyboard.press("ArrowRight"); await new Promise((r) => setTimeout(r, 16)); }
+    const t0 = Date.now();
+    await settled();
+    const tail = Date.now() - t0;
+    const shown = (await page.evaluate(() => window.shadelab.stats.generations)) - shownBefore;
+    console.log(label + ": one input -> all panels: " + summary(single) + "; 60 inputs in ~1 s: " + shown +
+                " states shown, last input -> panels " + tail + " ms after the key stream ended");
+  }
+  await browser.close();
+  server.child.kill("SIGTERM");
+}
+main().catch((e) => { console.error(e); process.exit(1); });

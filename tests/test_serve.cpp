@@ -213,6 +213,8 @@ TEST_F(Serve, EveryErrorStatusIsJsonAndNamesTheProblem) {
       {R"({"image": {"width": 4000, "height": 10}})", 413, "limit"},
       {R"({"shape": "sphere:0,0,0,1", "level": 512, "image": {"width": 64, "height": 48}})", 413, "triangles"},
       {"[1, 2]", 400, "object"},
+      {R"({"image": {"width": 16, "height": 16}, "lights": [{"type": "area", "center": [0, 3, 0], "u": [1, 0, 0],
+          "v": [0, 0, 1], "samples": [64, 64]}]})", 413, "lights"},
   };
   for (const Case& k : cases) {
     const auto r = post(k.body);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
@@ -110,6 +111,7 @@ ApiReply Api::models() const {
              {{"max_image_side", l.max_image_side},
               {"max_triangles", l.max_triangles},
               {"max_level", limits_.max_level},
+              {"max_lights", limits_.max_lights},
               {"max_body_bytes", limits_.max_body_bytes},
               {"time_budget_ms", limits_.time_budget.count()}}}};
   ApiReply r;
@@ -142,6 +144,13 @@ ApiReply Api::render(const std::string& body) const {
       throw HttpError(400, e.what());
     }
     Scene& scene = rs.scene;
+    // Shading cost grows with every light; the CLI has no bound, a server needs one.
+    long long lights = 0;
+    for (const Light& l : scene.lights)
+      lights += std::holds_alternative<AreaLight>(l) ? static_cast<long long>(std::get<AreaLight>(l).samples_u) * std::get<AreaLight>(l).samples_v : 1;
+    if (lights > limits_.max_lights)
+      throw HttpError(413, "the scene has " + std::to_string(lights) + " lights (area lights counted by their samples); the server's limit is " +
+                               std::to_string(limits_.max_lights));
     if (req.shape) {
       // As `shadelab compare --shape --levels`: the resolved scene with the
       // shape's tessellation in place of the mesh, materials kept.

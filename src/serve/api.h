@@ -23,6 +23,7 @@ struct ServeLimits {
   std::size_t max_body_bytes = 256 * 1024;
   std::size_t max_query_bytes = 2048;
   int max_level = 1024;                      // tessellation level of a shape
+  int max_lights = 256;                      // lights of a scene, an area light counting its samples
   std::chrono::milliseconds time_budget{10000};  // per request, waiting included
   std::size_t cache_bytes = 64u << 20;       // recent frames kept (frame_cache.h); 0: none
 

@@ -16,6 +16,8 @@ function startServer(shadelab, extraArgs = []) {
   execFileSync(shadelab, ["gen", "sphere", "--segments", "12", "--rings", "6", "-o", path.join(models, "sphere12.obj")], { stdio: "pipe" });
   execFileSync(shadelab, ["gen", "torus", "-o", path.join(models, "torus.obj")], { stdio: "pipe" });
   const child = spawn(shadelab, ["serve", "--port", "0", "--models", models, ...extraArgs], { stdio: ["ignore", "pipe", "pipe"] });
+  // A failing test exits early: never leave the server running.
+  process.on("exit", () => { if (child.exitCode === null) child.kill("SIGKILL"); });
   let stderr = "";
   child.stderr.on("data", (d) => { stderr += d; });
   return new Promise((resolve, reject) => {

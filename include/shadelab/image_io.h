@@ -25,8 +25,8 @@ struct Image {
 // Quantization used for every 8-bit output: round(clamp(v, 0, 1) * 255).
 std::uint8_t to_byte(float v);
 
-// The PNG file write_color writes for a .png path, in memory (for a
-// notebook's inline image). Throws OutputError.
+// The PNG file write_color writes for a .png path, in memory (a notebook's
+// inline image, the server's answers). Throws OutputError.
 std::vector<std::uint8_t> encode_png(int width, int height, const std::vector<glm::vec3>& rgb);
 
 // Writes by extension: .png, .pfm or .hdr. Throws OutputError.

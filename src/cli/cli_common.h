@@ -46,5 +46,6 @@ void add_models_command(CLI::App& app, int& exit_code);
 // loaded before the subcommands list the models). Returns an exit code: 0,
 // or kExitUsage / kExitInput after printing the error.
 int load_plugin_flags(int argc, char** argv);
+void add_serve_command(CLI::App& app, int& exit_code);
 
 }  // namespace shadelab::cli

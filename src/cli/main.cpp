@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> plugins;  // loaded above, before the subcommands were built
   app.add_option("--plugin", plugins,
                  "load illumination models from a shared object (repeatable; before the subcommand)");
+  shadelab::cli::add_serve_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

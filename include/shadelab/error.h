@@ -36,6 +36,14 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A render stopped because it would do more work than a limit allows (e.g.
+// RenderSettings::max_fragments); the message names the number and the flag
+// that raises the limit. The CLI maps it to kExitInput, like the input limits.
+class LimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // An output file could not be written.
 class OutputError : public std::runtime_error {
  public:

@@ -35,6 +35,9 @@ struct Terms {
 // thread data on the stack; ~1e5 threads overflow it).
 inline constexpr int kMaxThreads = 1024;
 
+// RenderSettings::max_fragments by default (--max-fragments).
+inline constexpr std::uint64_t kDefaultMaxFragments = 50'000'000'000ull;
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
@@ -44,6 +47,15 @@ struct RenderSettings {
   bool cull_back_faces = false;  // off by default, as in OpenGL
   int threads = 0;               // 0 = all hardware threads, at most kMaxThreads
   int tile_size = 128;           // pixels per tile side; changes speed, never the image (128 measured fastest at 1080p)
+  // Work budget: covered pixel centers depth-tested in one frame (after the
+  // hierarchical depth test rejected what it could). Over it, render() throws
+  // LimitError. The default passes 100,000 coincident screen-sized triangles
+  // and stops inputs a few orders of magnitude beyond (docs/robustness.md).
+  std::uint64_t max_fragments = kDefaultMaxFragments;
+  // Skip blocks of pixels a large triangle provably cannot win (a per-tile
+  // hierarchical depth test). Changes speed, never the image; off only to
+  // check exactly that.
+  bool hierarchical_depth = true;
 
   // Teaching switches: both default to the correct behaviour.
   bool perspective_correct = true;  // false = affine (screen-space) interpolation
@@ -57,6 +69,7 @@ struct RenderStats {
   std::uint64_t triangles_setup = 0;   // after culling and clipping (clipped pieces counted)
   std::uint64_t triangles_clipped = 0; // input triangles that needed the clipper
   std::uint64_t fragments = 0;         // pixels that passed the depth test (overdraw included)
+  std::uint64_t fragments_tested = 0;  // covered pixel centers depth-tested (what max_fragments limits)
   std::uint64_t pixels_shaded = 0;     // visible pixels resolved (each once)
   int threads = 1;
 };

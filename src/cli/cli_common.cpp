@@ -21,6 +21,9 @@ int guarded(const std::function<int()>& body) {
   } catch (const InputError& e) {
     std::cerr << "shadelab: error: " << e.what() << "\n";
     return kExitInput;
+  } catch (const LimitError& e) {
+    std::cerr << "shadelab: error: " << e.what() << "\n";
+    return kExitInput;
   } catch (const OutputError& e) {
     std::cerr << "shadelab: error: " << e.what() << "\n";
     return kExitOutput;

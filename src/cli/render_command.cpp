@@ -36,7 +36,7 @@ namespace {
 struct NumberFlags {
   std::string crease;
   std::string threads, frames, tile;
-  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners;
+  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners, max_fragments;
 };
 
 struct RenderArgs {
@@ -46,6 +46,7 @@ struct RenderArgs {
   NumberFlags text;
   std::optional<float> crease;
   int threads = 0, frames = 0, tile = 128;
+  std::uint64_t max_fragments = kDefaultMaxFragments;
   bool no_renormalize = false;
   Limits limits;
 };
@@ -87,6 +88,7 @@ void parse_numbers(RenderArgs& a) {
   if (!t.threads.empty()) a.threads = static_cast<int>(count_flag(t.threads, "--threads", 0, static_cast<std::uint64_t>(kMaxThreads)));
   if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
   if (!t.tile.empty()) a.tile = static_cast<int>(count_flag(t.tile, "--tile-size", 4, 1024));
+  if (!t.max_fragments.empty()) a.max_fragments = count_flag(t.max_fragments, "--max-fragments", 1, ~0ull);
   Limits& l = a.limits;
   if (!t.max_size.empty()) l.max_image_side = static_cast<int>(count_flag(t.max_size, "--max-size", 1, 32768));
   if (!t.max_triangles.empty()) l.max_triangles = count_flag(t.max_triangles, "--max-triangles", 1, 0xffffffffu / 3);
@@ -185,6 +187,7 @@ int run(RenderArgs& a) {
   RenderSettings base;
   base.threads = a.threads;
   base.tile_size = a.tile;
+  base.max_fragments = a.max_fragments;
   base.renormalize = !a.no_renormalize;
   if (a.interpolation == "affine") base.perspective_correct = false;
   else if (!a.interpolation.empty() && a.interpolation != "perspective")
@@ -281,6 +284,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-triangles", args->text.max_triangles, "limit: triangles after triangulation (default 50000000)");
   cmd->add_option("--max-file-mb", args->text.max_file_mb, "limit: input file size in MiB (default 1024)");
   cmd->add_option("--max-memory-mb", args->text.max_memory_mb, "limit: estimated memory in MiB (default 8192)");
+  cmd->add_option("--max-fragments", args->text.max_fragments, "limit: covered pixels depth-tested in one frame (default 50000000000)");
   cmd->add_option("--max-line", args->text.max_line, "limit: OBJ/MTL line length in bytes (default 1048576)");
   cmd->add_option("--max-corners", args->text.max_corners, "limit: corners of one face (default 1024)");
   cmd->callback([args, &exit_code]() { exit_code = guarded([&] { return run(*args); }); });

@@ -1,6 +1,7 @@
 #include "pipeline/rasterizer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "illumination/shade_kernel.h"  // KernelIsa, the target attributes
@@ -27,6 +28,9 @@ void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int cap
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   std::fill_n(depth.begin(), n + kRasterLanes, 1.0f);
   std::fill_n(vis.begin(), n + kRasterLanes, 0u);
+  blocks_x = (w + kDepthBlock - 1) / kDepthBlock;
+  const std::size_t blocks = static_cast<std::size_t>(blocks_x) * static_cast<std::size_t>((h + kDepthBlock - 1) / kDepthBlock);
+  zmax.assign(blocks, 1.0f);  // the cleared depth
 }
 
 namespace {
@@ -60,6 +64,17 @@ struct Lanes<8> {
   static constexpr I index = {0, 1, 2, 3, 4, 5, 6, 7};
 };
 
+// True if any lane of an integer mask vector is set.
+template <class V>
+[[gnu::always_inline]] inline bool any_lane(const V& v) {
+  constexpr int n = sizeof(V) / sizeof(std::uint64_t);
+  std::uint64_t w[n];
+  std::memcpy(w, &v, sizeof v);
+  std::uint64_t acc = 0;
+  for (int k = 0; k < n; ++k) acc |= w[k];
+  return acc != 0;
+}
+
 template <class V, class T>
 [[gnu::always_inline]] inline V load_lanes(const T* p) {
   V v;
@@ -71,11 +86,16 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 
-// Adds each lane's count of depth-test passes to `lane_passes` (summed by
-// the caller once per chunk, not per piece).
-template <int L, bool Persp>
+// Adds each lane's count of depth-test passes to `lane_passes` and of
+// covered centers tested to `lane_tested` (summed by the caller every few
+// thousand pieces, not per piece).
+// SkipHidden: lane groups where no lane passes store nothing (a branch per
+// group: worth it in the blocks of large pieces, where whole groups are
+// hidden or outside; small pieces take the branch-free path).
+template <int L, bool Persp, bool SkipHidden = false>
 [[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
-                                                 typename Lanes<L>::U& lane_passes) {
+                                                 typename Lanes<L>::U& lane_passes,
+                                                 typename Lanes<L>::U& lane_tested) {
   using F = typename Lanes<L>::F;
   using I = typename Lanes<L>::I;
   using U = typename Lanes<L>::U;
@@ -102,7 +122,7 @@ template <int L, bool Persp>
   float* W0 = tile.w0.data();
   float* W1 = tile.w1.data();
   float* W2 = tile.w2.data();
-  U passes = lane_passes;
+  U passes = lane_passes, tested = lane_tested;
   const I idv = I{} + static_cast<std::int32_t>(id);
   const std::size_t pitch = static_cast<std::size_t>(tile.w);
   std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
@@ -120,17 +140,21 @@ template <int L, bool Persp>
       const F z = z0 + f1 * dz1 + f2 * dz2;
       const F old = load_lanes<F>(depth + i);
       const U all = e0 | e1 | e2;
-      const I pass = ((I)all >= 0) & (lane_index <= span - xs) & (z < old);
+      const I covered = ((I)all >= 0) & (lane_index <= span - xs);
+      const I pass = covered & (z < old);
+      tested -= (U)covered;
+      g0 += gx0, g1 += gx1, g2 += gx2;
+      if (SkipHidden && !any_lane(pass)) continue;  // hidden or outside: nothing to store
       store_lanes(depth + i, pass ? z : old);
       store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
       store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
       store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
       store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
       passes -= (U)pass;  // pass lanes are -1
-      g0 += gx0, g1 += gx1, g2 += gx2;
     }
   }
   lane_passes = passes;
+  lane_tested = tested;
 }
 
 template <int L>
@@ -142,9 +166,92 @@ template <int L>
 
 template <int L, bool Persp>
 std::uint64_t raster_narrow_count(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s) {
-  typename Lanes<L>::U passes{};
-  raster_narrow<L, Persp>(t, tile, id, s, passes);
+  typename Lanes<L>::U passes{}, tested{};
+  raster_narrow<L, Persp>(t, tile, id, s, passes, tested);
+  tile.tested += lane_sum<L>(tested);
   return lane_sum<L>(passes);
+}
+
+// A large narrow piece, one kDepthBlock-square block of the tile at a time.
+// Per block, from the exact edge values at its four corner centers (edge
+// functions are affine, the block's centers a rectangle, so the extremes are
+// at the corners): a block outside one edge is skipped; a block where the
+// piece's depth is provably >= the block's bound (zmax) is skipped, since no
+// center can pass LESS there; the rest is rasterized exactly as row by row
+// (same integers, same float operations, so the same image). A block the
+// piece covers entirely holds only depths <= the piece's, and its bound is
+// tightened to the exact maximum.
+//
+// The depth bound: a center's depth is computed in float as
+// z0 + f1 dz1 + f2 dz2 (f_k = float(E_k), four roundings), within
+// 4 * 2^-24 * (|z0| + |f1 dz1| + |f2 dz2|) of the exact plane. The plane's
+// minimum over the block (at a corner, in double) less 2^-21 times the
+// largest such magnitude is a lower bound of every computed depth. A plane
+// of constant depth (dz1 = dz2 = 0) computes z0 exactly.
+template <int L, bool Persp>
+[[gnu::always_inline]] inline void raster_blocked(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
+                                                  typename Lanes<L>::U& lane_passes,
+                                                  typename Lanes<L>::U& lane_tested) {
+  std::uint32_t sx[3], sy[3], box[3], unbias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
+    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
+    box[k] = edge_at_box(t, k);
+    unbias[k] = ((t.top_left >> k) & 1u) ? 0u : 1u;
+  }
+  const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
+  const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
+  const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
+  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
+  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
+  for (int by = by_first; by <= by_last; ++by) {
+    const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
+    for (int bx = bx_first; bx <= bx_last; ++bx) {
+      const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
+      const int cxs[2] = {cx0, cx1}, cys[2] = {cy0, cy1};
+      bool outside = false, inside = true;
+      double zlo = 0.0, mag = 0.0;
+      std::int32_t e[3][4];
+      for (int k = 0; k < 3; ++k) {
+        int negative = 0;
+        for (int c = 0; c < 4; ++c) {
+          const std::uint32_t dx = static_cast<std::uint32_t>(cxs[c & 1] - t.x0), dy = static_cast<std::uint32_t>(cys[c >> 1] - t.y0);
+          e[k][c] = static_cast<std::int32_t>(box[k] + dx * sx[k] + dy * sy[k]);  // exact: the piece is narrow
+          negative += e[k][c] < 0;
+        }
+        outside |= negative == 4;
+        inside &= negative == 0;
+      }
+      if (outside) continue;
+      const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x) + static_cast<std::size_t>(bx);
+      for (int c = 0; c < 4; ++c) {
+        const double f1 = double(e[1][c]) + unbias[1], f2 = double(e[2][c]) + unbias[2];
+        const double z = z0 + f1 * dz1 + f2 * dz2;
+        const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
+        zlo = c == 0 ? z : std::min(zlo, z);
+        mag = std::max(mag, m);
+      }
+      if (!flat_depth) zlo -= mag * 0x1p-21;
+      if (zlo >= double(tile.zmax[b])) continue;
+      const Span block{std::max(s.px0, cx0), std::max(s.py0, cy0), std::min(s.px1, cx1), std::min(s.py1, cy1)};
+      raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      // Tighten the bound where it can drop: the piece covered the whole
+      // block (every center now holds its depth or a nearer one), or the
+      // block still had its cleared bound (pieces that each cover part of
+      // it, e.g. the two triangles of a quad, may have covered it together).
+      if (inside || tile.zmax[b] == 1.0f) {
+        float zm = 0.0f;
+        const float* depth = tile.depth.data();
+        for (int y = cy0; y <= cy1; ++y) {
+          const float* row = depth + static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
+                             static_cast<std::size_t>(cx0 - tile.x0);
+          for (int x = 0; x <= cx1 - cx0; ++x) zm = std::max(zm, row[x]);
+        }
+        tile.zmax[b] = zm;
+      }
+    }
+  }
 }
 
 // One pixel of the scalar paths: depth test LESS, then the piece id and the
@@ -190,6 +297,7 @@ template <bool Persp>
     const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
     const std::size_t idx = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
                             static_cast<std::size_t>(x - tile.x0);
+    ++tile.tested;
     fragments += depth_test(t, tile, idx, id, z, f0, f1, f2, Persp);
   }
   return fragments;
@@ -216,6 +324,7 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
         const float f1 = static_cast<float>(e1 - bias[1]), f2 = static_cast<float>(e2 - bias[2]);
         const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
         const std::size_t i = base + static_cast<std::size_t>(x - tile.x0);
+        ++tile.tested;
         fragments += depth_test(t, tile, i, id, z, static_cast<float>(e0 - bias[0]), f1, f2, persp);
       }
       e0 += step_x[0], e1 += step_x[1], e2 += step_x[2];
@@ -242,7 +351,7 @@ template <int L, bool Persp>
     // Per-lane pass counts of narrow pieces, summed every kFlushPieces
     // pieces: a piece adds at most rows x groups <= 1024 x 256 = 2^18 to a
     // lane, so 4096 pieces stay below 2^32.
-    typename Lanes<L>::U lane_passes{};
+    typename Lanes<L>::U lane_passes{}, lane_tested{};
     constexpr std::uint32_t kFlushPieces = 4096;
     std::uint32_t since_flush = 0;
     const SetupChunk& ch = chunks[c];
@@ -266,15 +375,22 @@ template <int L, bool Persp>
       if (t.wide)
         fragments += raster_wide(t, tile, id, s, Persp);
       else {
-        raster_narrow<L, Persp>(t, tile, id, s, lane_passes);
+        if (tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels)
+          raster_blocked<L, Persp>(t, tile, id, s, lane_passes, lane_tested);
+        else
+          raster_narrow<L, Persp>(t, tile, id, s, lane_passes, lane_tested);
         if (++since_flush == kFlushPieces) {
           fragments += lane_sum<L>(lane_passes);
-          lane_passes = typename Lanes<L>::U{};
+          tile.tested += lane_sum<L>(lane_tested);
+          lane_passes = lane_tested = typename Lanes<L>::U{};
           since_flush = 0;
+          if (tile.tested > tile.tested_limit) break;  // over the work budget: the renderer reports it
         }
       }
     }
     fragments += lane_sum<L>(lane_passes);
+    tile.tested += lane_sum<L>(lane_tested);
+    if (tile.tested > tile.tested_limit) break;
   }
   tile.fragments += fragments;
 }

@@ -25,10 +25,29 @@ struct alignas(64) TileBuffers {
   std::vector<float> depth;             // window depth, cleared to 1 (glClearDepth default)
   std::vector<std::uint32_t> vis;       // piece_id() of the piece visible at each pixel, 0 = none
   std::vector<float> w0, w1, w2;        // barycentric numerators at the visible piece (not cleared)
+  // Hierarchical depth: for each kDepthBlock x kDepthBlock block of the tile
+  // (row-major, blocks_x per row), an upper bound of the depths it holds.
+  // Depth only decreases under LESS, so a bound stays valid as pieces are
+  // drawn; it is tightened when a piece covers a whole block. A piece whose
+  // depth over a block is provably >= the bound cannot pass there and skips
+  // the block.
+  std::vector<float> zmax;
+  int blocks_x = 0;
   std::uint64_t fragments = 0;          // depth-test passes
+  std::uint64_t tested = 0;             // covered pixel centers depth-tested (the work --max-fragments limits)
+  std::uint64_t tested_limit = ~0ull;   // rasterize_tile stops early once `tested` is over this
+  bool hierarchical = true;             // large pieces go block by block (RenderSettings::hierarchical_depth)
 
   void reset(int tile_x0, int tile_y0, int width, int height, int capacity_side);
 };
+
+// Side of a hierarchical-depth block, in pixels.
+inline constexpr int kDepthBlock = 8;
+
+// Pieces whose box (clipped to the tile) has at least this many pixel
+// centers are rasterized block by block, with the hierarchical depth test;
+// smaller ones row by row (a block test would cost as much as their pixels).
+inline constexpr int kBlockedMinPixels = 256;
 
 // Rasterizes piece `t` into the tile: exact fixed-point edge tests with the
 // top-left fill rule, so pieces sharing an edge cover each pixel once. `id`

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "pipeline/resolve.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
+#include "shadelab/error.h"
 #include "shadelab/render.h"
 
 namespace shadelab {
@@ -126,6 +128,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
                    chunk_refs.data()};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
+  std::atomic<std::uint64_t> tested{0};  // work done so far, against settings.max_fragments
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
   for (int t = 0; t < grid.count(); ++t) {
     TileBuffers& tile = tiles[static_cast<std::size_t>(omp_get_thread_num())];
@@ -141,10 +144,16 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
       shade_ms += ms_since(e0);
       continue;
     }
+    const std::uint64_t spent = tested.load(std::memory_order_relaxed);
+    if (spent > settings.max_fragments) continue;  // over budget: the frame is abandoned below
     const auto r0 = Clock::now();
     tile.reset(x0, y0, tw, th, grid.tile);
     tile.fragments = 0;
+    tile.tested = 0;
+    tile.tested_limit = settings.max_fragments - spent;
+    tile.hierarchical = settings.hierarchical_depth;
     rasterize_tile(chunks, chunk_count, t, tile, settings.perspective_correct);
+    if (tested.fetch_add(tile.tested, std::memory_order_relaxed) + tile.tested > settings.max_fragments) continue;
     const auto r1 = Clock::now();
     visible += resolve_tile(rin, tile, frame, scratch[static_cast<std::size_t>(omp_get_thread_num())]);
     fragments += tile.fragments;
@@ -157,6 +166,11 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   stats.ms_raster = busy > 0 ? tile_wall * raster_ms / busy : 0;
   stats.ms_shade = busy > 0 ? tile_wall * shade_ms / busy : 0;
 
+  if (tested.load() > settings.max_fragments)
+    throw LimitError("the frame needs more than " + std::to_string(settings.max_fragments) +
+                     " depth-tested fragments (--max-fragments; " + std::to_string(tri_count) +
+                     " triangles at " + std::to_string(settings.width) + "x" + std::to_string(settings.height) + ")");
+  stats.fragments_tested = tested.load();
   stats.triangles_in = tri_count;
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
     stats.triangles_setup += chunks[c].tris.size();

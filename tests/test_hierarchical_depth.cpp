@@ -1,0 +1,182 @@
+// The hierarchical depth test and the work budget: skipping blocks a piece
+// cannot win must never change a pixel, must measurably skip work where
+// there is hidden work, and a frame over --max-fragments must stop cleanly.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <random>
+
+#include "cli_shell.h"
+#include "scratch.h"
+#include "shadelab/error.h"
+#include "shadelab/render.h"
+
+using namespace shadelab;
+
+namespace {
+
+Scene base_scene() {
+  Scene s;
+  Material m;
+  m.kd = glm::vec3(0.8f, 0.3f, 0.2f);
+  m.ks = glm::vec3(0.6f);
+  m.shininess = 40.0f;
+  s.mesh.materials = {m};
+  s.camera.eye = glm::vec3(0, 0, 3);
+  s.camera.target = glm::vec3(0);
+  s.camera.up = glm::vec3(0, 1, 0);
+  s.camera.fov_y_deg = 45.0f;
+  s.camera.near = 0.1f;
+  s.camera.far = 100.0f;
+  s.lights = {PointLight{glm::vec3(3, 4, 5), glm::vec3(1), glm::vec3(1, 0, 0)}};
+  return s;
+}
+
+void add_triangle(Mesh& m, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  const auto base = static_cast<std::uint32_t>(m.positions.size());
+  const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+  for (glm::vec3 p : {a, b, c}) {
+    m.positions.push_back(p);
+    m.normals.push_back(n);
+  }
+  m.triangles.push_back({base, base + 1, base + 2});
+}
+
+// `count` quads filling the view of a camera at (0,0,3), at distances 3.5 ..
+// 9.5, in the order asked.
+Scene quad_stack(int count, bool front_to_back) {
+  Scene s = base_scene();
+  for (int i = 0; i < count; ++i) {
+    const int k = front_to_back ? i : count - 1 - i;
+    const float dist = 3.5f + 6.0f * static_cast<float>(k) / static_cast<float>(count - 1);
+    const float hh = 1.05f * dist * 0.41421356f, hw = hh * 2.0f, z = 3.0f - dist;
+    add_triangle(s.mesh, {-hw, -hh, z}, {hw, -hh, z}, {hw, hh, z});
+    add_triangle(s.mesh, {-hw, -hh, z}, {hw, hh, z}, {-hw, hh, z});
+  }
+  return s;
+}
+
+// Large random triangles, tilted, at random depths: most of them partly
+// hidden behind others, in no particular order.
+Scene random_big_triangles(int count, unsigned seed) {
+  Scene s = base_scene();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> xy(-1.6f, 1.6f), z(-2.0f, 1.0f);
+  for (int i = 0; i < count; ++i)
+    add_triangle(s.mesh, {xy(rng), xy(rng), z(rng)}, {xy(rng), xy(rng), z(rng)}, {xy(rng), xy(rng), z(rng)});
+  return s;
+}
+
+// `count` copies of one triangle, facing the camera or tilted.
+Scene coincident(int count, bool tilted) {
+  Scene s = base_scene();
+  add_triangle(s.mesh, {-1.5f, -1.0f, tilted ? -0.8f : 0.0f}, {1.5f, -1.0f, tilted ? 0.4f : 0.0f}, {-1.5f, 1.0f, 0.0f});
+  s.mesh.triangles.assign(static_cast<std::size_t>(count), s.mesh.triangles[0]);
+  return s;
+}
+
+bool same_bits(const Frame& a, const Frame& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof a.color[0]) == 0 &&
+         std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 && a.coverage == b.coverage;
+}
+
+RenderSettings settings(Shading mode, int threads, int tile) {
+  RenderSettings rs;
+  rs.width = 200, rs.height = 100, rs.shading = mode, rs.threads = threads, rs.tile_size = tile;
+  return rs;
+}
+
+}  // namespace
+
+// Exactness: every scene, mode, thread count and tile size renders the same
+// bits with the hierarchical test as without it.
+TEST(HierarchicalDepth, NeverChangesAPixel) {
+  const std::pair<const char*, Scene> scenes[] = {
+      {"quads back to front", quad_stack(12, false)}, {"quads front to back", quad_stack(12, true)},
+      {"random big triangles", random_big_triangles(60, 7)}, {"random big triangles 2", random_big_triangles(200, 11)},
+      {"coincident facing", coincident(20, false)},        {"coincident tilted", coincident(20, true)}};
+  for (const auto& [name, scene] : scenes)
+    for (Shading mode : {Shading::mask, Shading::flat, Shading::gouraud, Shading::phong})
+      for (int threads : {1, 2})
+        for (int tile : {13, 64, 128}) {
+          RenderSettings on = settings(mode, threads, tile), off = on;
+          off.hierarchical_depth = false;
+          Renderer a(on), b(off);
+          const Frame& fa = a.render(scene);
+          const Frame& fb = b.render(scene);
+          EXPECT_TRUE(same_bits(fa, fb)) << name << ", " << shading_name(mode) << ", " << threads << " threads, tile "
+                                         << tile;
+          EXPECT_EQ(a.stats().fragments, b.stats().fragments) << name;
+          EXPECT_LE(a.stats().fragments_tested, b.stats().fragments_tested) << name;
+        }
+}
+
+// The work counted: without the hierarchical test, a stack of n screen-
+// filling quads tests every pixel n times; with it, front to back, the quads
+// behind the first are skipped block by block, back to front nothing can be.
+TEST(HierarchicalDepth, SkipsHiddenQuadsFrontToBack) {
+  const int n = 12;
+  const std::uint64_t pixels = 200 * 100;
+  RenderSettings on = settings(Shading::gouraud, 2, 64), off = on;
+  off.hierarchical_depth = false;
+  Renderer r_on(on), r_off(off);
+  r_off.render(quad_stack(n, true));
+  EXPECT_EQ(r_off.stats().fragments_tested, n * pixels);
+  r_on.render(quad_stack(n, true));
+  EXPECT_EQ(r_on.stats().fragments_tested, pixels) << "only the front quad should be tested";
+  EXPECT_EQ(r_on.stats().fragments, pixels);
+  r_on.render(quad_stack(n, false));
+  EXPECT_EQ(r_on.stats().fragments_tested, n * pixels) << "back to front, every quad wins every pixel";
+  EXPECT_EQ(r_on.stats().fragments, n * pixels);
+}
+
+// Copies of a triangle facing the camera have one constant depth: after the
+// first, LESS rejects them all, and the blocks they cover entirely are
+// skipped (the blocks along the edges are still tested).
+TEST(HierarchicalDepth, SkipsCoincidentCopiesInsideTheirBlocks) {
+  RenderSettings rs = settings(Shading::gouraud, 1, 128);
+  Renderer one(rs), many(rs);
+  one.render(coincident(1, false));
+  const std::uint64_t covered = one.stats().fragments_tested;
+  many.render(coincident(500, false));
+  EXPECT_EQ(many.stats().fragments, covered);
+  EXPECT_LT(many.stats().fragments_tested, 500 * covered * 7 / 10)
+      << "the copies should be tested only in the blocks along the triangle's edges";
+}
+
+TEST(WorkBudget, RendererStopsOverMaxFragments) {
+  RenderSettings rs = settings(Shading::gouraud, 2, 64);
+  rs.max_fragments = 5 * 200 * 100;  // five full layers
+  Renderer r(rs);
+  EXPECT_NO_THROW(r.render(quad_stack(5, false)));
+  EXPECT_EQ(r.stats().fragments_tested, 5u * 200 * 100);
+  try {
+    r.render(quad_stack(6, false));
+    FAIL() << "six layers are over a budget of five";
+  } catch (const LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("--max-fragments"), std::string::npos) << e.what();
+  }
+  // The renderer is usable after a refused frame.
+  EXPECT_NO_THROW(r.render(quad_stack(2, false)));
+}
+
+class WorkBudgetCli : public shadelab::testing::ScratchDirTest {};
+
+TEST_F(WorkBudgetCli, OverTheBudgetIsAnInputErrorNamingTheFlag) {
+  std::string obj = "v -2 -2 0\nv 2 -2 0\nv 0 2 0\n";
+  for (int i = 0; i < 50; ++i) obj += "f 1 2 3\n";
+  {
+    std::ofstream(p("many.obj")) << obj;
+  }
+  const auto run = shadelab::testing::run_shell("render " + p("many.obj") + " --size 64x48 --max-fragments 100 -o " +
+                                                p("out.png"));
+  EXPECT_EQ(run.code, kExitInput) << run.out;
+  EXPECT_NE(run.out.find("--max-fragments"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(p("out.png"))) << "no output for a refused frame";
+  const auto bad = shadelab::testing::run_shell("render " + p("many.obj") + " --max-fragments -5 -o " + p("out.png"));
+  EXPECT_EQ(bad.code, kExitUsage) << bad.out;
+  const auto pass = shadelab::testing::run_shell("render " + p("many.obj") + " --size 64x48 -o " + p("out.png"));
+  EXPECT_EQ(pass.code, kExitOk) << pass.out;
+}

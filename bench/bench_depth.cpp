@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_depth: need --frames >= 1, --warmup >= 0, --quads >= 1, --copies >= 1\n");
     return 2;
   }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line per case, even when killed
   std::printf("bench_depth: %dx%d, %d threads, %d frames after %d  [%s]\n", w, h, threads, frames, warmup,
               build_info::isa_summary().c_str());
   const float aspect = static_cast<float>(w) / static_cast<float>(h);

@@ -9,6 +9,9 @@
 
 #include "cli_shell.h"
 #include "scratch.h"
+#include "pipeline/rasterizer.h"
+#include "pipeline/triangle_setup.h"
+#include "pipeline/vertex_stage.h"
 #include "shadelab/error.h"
 #include "shadelab/render.h"
 
@@ -113,13 +116,33 @@ TEST(HierarchicalDepth, NeverChangesAPixel) {
         }
 }
 
+// Pieces whose edge values exceed 32 bits (screen-sized triangles at
+// larger sizes) take the 64-bit path, blocked too: the same bits either way.
+TEST(HierarchicalDepth, NeverChangesAPixelOfWidePieces) {
+  for (const Scene& scene : {quad_stack(6, false), quad_stack(6, true), coincident(6, true), random_big_triangles(12, 3)})
+    for (Shading mode : {Shading::gouraud, Shading::phong}) {
+      RenderSettings on = settings(mode, 2, 128), off = on;
+      on.width = off.width = 1280, on.height = off.height = 640;
+      off.hierarchical_depth = false;
+      Renderer a(on), b(off);
+      EXPECT_TRUE(same_bits(a.render(scene), b.render(scene))) << shading_name(mode);
+      EXPECT_EQ(a.stats().fragments, b.stats().fragments);
+    }
+}
+
 // The work counted: without the hierarchical test, a stack of n screen-
 // filling quads tests every pixel n times; with it, front to back, the quads
 // behind the first are skipped block by block, back to front nothing can be.
-TEST(HierarchicalDepth, SkipsHiddenQuadsFrontToBack) {
+// At 200x100 the pieces are rasterized in 32-bit lanes, at 1280x640 in 64-bit
+// integers: both paths skip.
+class QuadStackWork : public ::testing::TestWithParam<int> {};
+
+TEST_P(QuadStackWork, SkipsHiddenQuadsFrontToBack) {
   const int n = 12;
-  const std::uint64_t pixels = 200 * 100;
-  RenderSettings on = settings(Shading::gouraud, 2, 64), off = on;
+  RenderSettings on = settings(Shading::gouraud, 2, 64);
+  on.width = GetParam(), on.height = GetParam() / 2;
+  const std::uint64_t pixels = static_cast<std::uint64_t>(on.width) * static_cast<std::uint64_t>(on.height);
+  RenderSettings off = on;
   off.hierarchical_depth = false;
   Renderer r_on(on), r_off(off);
   r_off.render(quad_stack(n, true));
@@ -131,6 +154,7 @@ TEST(HierarchicalDepth, SkipsHiddenQuadsFrontToBack) {
   EXPECT_EQ(r_on.stats().fragments_tested, n * pixels) << "back to front, every quad wins every pixel";
   EXPECT_EQ(r_on.stats().fragments, n * pixels);
 }
+INSTANTIATE_TEST_SUITE_P(Sizes, QuadStackWork, ::testing::Values(200, 1280));
 
 // Copies of a triangle facing the camera have one constant depth: after the
 // first, LESS rejects them all, and the blocks they cover entirely are
@@ -179,4 +203,57 @@ TEST_F(WorkBudgetCli, OverTheBudgetIsAnInputErrorNamingTheFlag) {
   EXPECT_EQ(bad.code, kExitUsage) << bad.out;
   const auto pass = shadelab::testing::run_shell("render " + p("many.obj") + " --size 64x48 -o " + p("out.png"));
   EXPECT_EQ(pass.code, kExitOk) << pass.out;
+}
+
+// The tile loop (lanes of doubles for pieces beyond 32 bits, blocks for large
+// pieces) against the one-piece path (64-bit integers, one pixel at a time):
+// the same depth, ids and weights at every pixel, for triangles of thousands
+// of pixels at random depths, drawn over each other.
+TEST(HierarchicalDepth, TileLoopMatchesThePerPixelPathForWidePieces) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> xy(-1.3f, 1.3f), z(-0.9f, 0.9f), w(0.5f, 2.0f);
+  Mesh mesh;
+  // Clip-space positions (the stage's matrices are the identity, so w = 1
+  // and the perspective weights are affine; the depth and edge values still
+  // exercise every path).
+  for (int i = 0; i < 40; ++i) {
+    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (int k = 0; k < 3; ++k) {
+      const float ww = w(rng);
+      mesh.positions.push_back(glm::vec3(xy(rng), xy(rng), z(rng) * ww / 2.0f));
+      mesh.normals.push_back(glm::vec3(0, 0, 1));
+    }
+    mesh.triangles.push_back({base, base + 1, base + 2});
+  }
+  const int W = 1500, H = 1000;
+  VertexBuffers vb;
+  const Viewport vp(W, H);
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, Shading::mask, nullptr, nullptr, nullptr};
+  run_vertex_stage(vin, vb);
+  TileGrid grid{std::max(W, H), 1, 1};
+  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+  std::vector<SetupChunk> chunks(1);
+  setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), chunks[0]);
+  int wide = 0;
+  for (const TriSetup& t : chunks[0].tris) wide += t.wide;
+  ASSERT_GT(wide, 10) << "the test needs pieces beyond 32 bits";
+  for (bool persp : {true, false})
+    for (bool hierarchical : {true, false}) {
+      TileBuffers a, b;
+      a.reset(0, 0, W, H, std::max(W, H));
+      b.reset(0, 0, W, H, std::max(W, H));
+      b.hierarchical = hierarchical;
+      for (std::uint32_t i = 0; i < chunks[0].tris.size(); ++i) rasterize(chunks[0].tris[i], a, piece_id(0, i), persp);
+      rasterize_tile(chunks, 1, 0, b, persp);
+      const std::size_t n = static_cast<std::size_t>(W) * H;
+      EXPECT_EQ(a.fragments, b.fragments);
+      EXPECT_EQ(0, std::memcmp(a.depth.data(), b.depth.data(), n * sizeof(float))) << "depth";
+      EXPECT_EQ(0, std::memcmp(a.vis.data(), b.vis.data(), n * sizeof(std::uint32_t))) << "ids";
+      bool weights_equal = true;
+      for (std::size_t p = 0; p < n; ++p)
+        if (a.vis[p] && (std::memcmp(&a.w0[p], &b.w0[p], 4) || std::memcmp(&a.w1[p], &b.w1[p], 4) ||
+                         std::memcmp(&a.w2[p], &b.w2[p], 4)))
+          weights_equal = false;
+      EXPECT_TRUE(weights_equal) << "weights, perspective " << persp << ", hierarchical " << hierarchical;
+    }
 }

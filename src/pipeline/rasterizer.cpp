@@ -54,14 +54,20 @@ struct Lanes<4> {
   typedef float F __attribute__((vector_size(16)));
   typedef std::int32_t I __attribute__((vector_size(16)));
   typedef std::uint32_t U __attribute__((vector_size(16)));
+  typedef double D __attribute__((vector_size(32)));
+  typedef std::int64_t M __attribute__((vector_size(32)));  // a D comparison's lanes
   static constexpr I index = {0, 1, 2, 3};
+  static constexpr D dindex = {0, 1, 2, 3};
 };
 template <>
 struct Lanes<8> {
   typedef float F __attribute__((vector_size(32)));
   typedef std::int32_t I __attribute__((vector_size(32)));
   typedef std::uint32_t U __attribute__((vector_size(32)));
+  typedef double D __attribute__((vector_size(64)));
+  typedef std::int64_t M __attribute__((vector_size(64)));
   static constexpr I index = {0, 1, 2, 3, 4, 5, 6, 7};
+  static constexpr D dindex = {0, 1, 2, 3, 4, 5, 6, 7};
 };
 
 // True if any lane of an integer mask vector is set.
@@ -172,88 +178,6 @@ std::uint64_t raster_narrow_count(const TriSetup& t, TileBuffers& tile, std::uin
   return lane_sum<L>(passes);
 }
 
-// A large narrow piece, one kDepthBlock-square block of the tile at a time.
-// Per block, from the exact edge values at its four corner centers (edge
-// functions are affine, the block's centers a rectangle, so the extremes are
-// at the corners): a block outside one edge is skipped; a block where the
-// piece's depth is provably >= the block's bound (zmax) is skipped, since no
-// center can pass LESS there; the rest is rasterized exactly as row by row
-// (same integers, same float operations, so the same image). A block the
-// piece covers entirely holds only depths <= the piece's, and its bound is
-// tightened to the exact maximum.
-//
-// The depth bound: a center's depth is computed in float as
-// z0 + f1 dz1 + f2 dz2 (f_k = float(E_k), four roundings), within
-// 4 * 2^-24 * (|z0| + |f1 dz1| + |f2 dz2|) of the exact plane. The plane's
-// minimum over the block (at a corner, in double) less 2^-21 times the
-// largest such magnitude is a lower bound of every computed depth. A plane
-// of constant depth (dz1 = dz2 = 0) computes z0 exactly.
-template <int L, bool Persp>
-[[gnu::always_inline]] inline void raster_blocked(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
-                                                  typename Lanes<L>::U& lane_passes,
-                                                  typename Lanes<L>::U& lane_tested) {
-  std::uint32_t sx[3], sy[3], box[3], unbias[3];
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
-    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
-    box[k] = edge_at_box(t, k);
-    unbias[k] = ((t.top_left >> k) & 1u) ? 0u : 1u;
-  }
-  const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
-  const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
-  const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
-  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
-  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
-  for (int by = by_first; by <= by_last; ++by) {
-    const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
-    for (int bx = bx_first; bx <= bx_last; ++bx) {
-      const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
-      const int cxs[2] = {cx0, cx1}, cys[2] = {cy0, cy1};
-      bool outside = false, inside = true;
-      double zlo = 0.0, mag = 0.0;
-      std::int32_t e[3][4];
-      for (int k = 0; k < 3; ++k) {
-        int negative = 0;
-        for (int c = 0; c < 4; ++c) {
-          const std::uint32_t dx = static_cast<std::uint32_t>(cxs[c & 1] - t.x0), dy = static_cast<std::uint32_t>(cys[c >> 1] - t.y0);
-          e[k][c] = static_cast<std::int32_t>(box[k] + dx * sx[k] + dy * sy[k]);  // exact: the piece is narrow
-          negative += e[k][c] < 0;
-        }
-        outside |= negative == 4;
-        inside &= negative == 0;
-      }
-      if (outside) continue;
-      const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x) + static_cast<std::size_t>(bx);
-      for (int c = 0; c < 4; ++c) {
-        const double f1 = double(e[1][c]) + unbias[1], f2 = double(e[2][c]) + unbias[2];
-        const double z = z0 + f1 * dz1 + f2 * dz2;
-        const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
-        zlo = c == 0 ? z : std::min(zlo, z);
-        mag = std::max(mag, m);
-      }
-      if (!flat_depth) zlo -= mag * 0x1p-21;
-      if (zlo >= double(tile.zmax[b])) continue;
-      const Span block{std::max(s.px0, cx0), std::max(s.py0, cy0), std::min(s.px1, cx1), std::min(s.py1, cy1)};
-      raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
-      // Tighten the bound where it can drop: the piece covered the whole
-      // block (every center now holds its depth or a nearer one), or the
-      // block still had its cleared bound (pieces that each cover part of
-      // it, e.g. the two triangles of a quad, may have covered it together).
-      if (inside || tile.zmax[b] == 1.0f) {
-        float zm = 0.0f;
-        const float* depth = tile.depth.data();
-        for (int y = cy0; y <= cy1; ++y) {
-          const float* row = depth + static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
-                             static_cast<std::size_t>(cx0 - tile.x0);
-          for (int x = 0; x <= cx1 - cx0; ++x) zm = std::max(zm, row[x]);
-        }
-        tile.zmax[b] = zm;
-      }
-    }
-  }
-}
-
 // One pixel of the scalar paths: depth test LESS, then the piece id and the
 // barycentric numerators (E_k / w_k, or E_k for affine interpolation), as
 // the lane loop stores them. Returns 1 for a fragment that passed.
@@ -334,6 +258,167 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
   return fragments;
 }
 
+// Pieces whose edge values exceed 32 bits, in lanes of doubles: every edge
+// value is an integer below 2^52 in magnitude (coordinates are within the
+// guard band, under 2^24 in 24.8 fixed point, so products and their sums stay
+// under 2^51), hence exact in a double, and its sign test exact. float(E)
+// from that double rounds once, as from the 64-bit integer: the same bits as
+// raster_wide below, which stays as the one-piece path and the reference.
+template <int L, bool Persp, bool SkipHidden>
+[[gnu::always_inline]] inline void raster_wide_lanes(const TriSetup& t, TileBuffers& tile, std::uint32_t id,
+                                                     const Span& s, typename Lanes<L>::U& lane_passes,
+                                                     typename Lanes<L>::U& lane_tested) {
+  using F = typename Lanes<L>::F;
+  using I = typename Lanes<L>::I;
+  using U = typename Lanes<L>::U;
+  using D = typename Lanes<L>::D;
+  using M = typename Lanes<L>::M;
+  double step_x[3], step_y[3], row[3], bias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    const std::int64_t dx = t.X[k2] - t.X[k1], dy = t.Y[k2] - t.Y[k1];
+    step_x[k] = static_cast<double>(-dy * kSubpixel);
+    step_y[k] = static_cast<double>(dx * kSubpixel);
+    const std::int64_t b = ((t.top_left >> k) & 1u) ? 0 : -1;
+    bias[k] = static_cast<double>(b);
+    row[k] = static_cast<double>(
+        edge_value(t, k, std::int64_t{s.px0} * kSubpixel + kHalfPixel, std::int64_t{s.py0} * kSubpixel + kHalfPixel) + b);
+  }
+  const D lane = Lanes<L>::dindex;
+  const D lx0 = lane * step_x[0], lx1 = lane * step_x[1], lx2 = lane * step_x[2];
+  const double gx0 = L * step_x[0], gx1 = L * step_x[1], gx2 = L * step_x[2];
+  const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
+  const float q0 = t.q[0], q1 = t.q[1], q2 = t.q[2];
+  const double b0 = bias[0], b1 = bias[1], b2 = bias[2];
+  const I lane_index = Lanes<L>::index;
+  const int span = s.px1 - s.px0;
+  float* depth = tile.depth.data();
+  std::uint32_t* vis = tile.vis.data();
+  float* W0 = tile.w0.data();
+  float* W1 = tile.w1.data();
+  float* W2 = tile.w2.data();
+  U passes = lane_passes, tested = lane_tested;
+  const I idv = I{} + static_cast<std::int32_t>(id);
+  const std::size_t pitch = static_cast<std::size_t>(tile.w);
+  std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
+  double r0 = row[0], r1 = row[1], r2 = row[2];
+  for (int y = s.py0; y <= s.py1; ++y, base += pitch, r0 += step_y[0], r1 += step_y[1], r2 += step_y[2]) {
+    double g0 = r0, g1 = r1, g2 = r2;
+    for (int xs = 0; xs <= span; xs += L, g0 += gx0, g1 += gx1, g2 += gx2) {
+      const std::size_t i = base + static_cast<std::size_t>(xs);
+      const D e0 = g0 + lx0, e1 = g1 + lx1, e2 = g2 + lx2;
+      const M inside = (e0 >= 0.0) & (e1 >= 0.0) & (e2 >= 0.0);
+      const F f0 = __builtin_convertvector(e0 - b0, F);
+      const F f1 = __builtin_convertvector(e1 - b1, F);
+      const F f2 = __builtin_convertvector(e2 - b2, F);
+      const F z = z0 + f1 * dz1 + f2 * dz2;
+      const F old = load_lanes<F>(depth + i);
+      const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
+      const I pass = covered & (z < old);
+      tested -= (U)covered;
+      if (SkipHidden && !any_lane(pass)) continue;
+      store_lanes(depth + i, pass ? z : old);
+      store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
+      store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
+      store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
+      store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
+      passes -= (U)pass;
+    }
+  }
+  lane_passes = passes;
+  lane_tested = tested;
+}
+
+// A large piece, one kDepthBlock-square block of the tile at a time.
+// Per block, from the exact edge values at its four corner centers (edge
+// functions are affine, the block's centers a rectangle, so the extremes are
+// at the corners): a block outside one edge is skipped; a block where the
+// piece's depth is provably >= the block's bound (zmax) is skipped, since no
+// center can pass LESS there; the rest is rasterized exactly as row by row
+// (same integers, same float operations, so the same image). A block the
+// piece covers entirely holds only depths <= the piece's, and its bound is
+// tightened to the exact maximum.
+//
+// The depth bound: a center's depth is computed in float as
+// z0 + f1 dz1 + f2 dz2 (f_k = float(E_k), four roundings), within
+// 4 * 2^-24 * (|z0| + |f1 dz1| + |f2 dz2|) of the exact plane. The plane's
+// minimum over the block (at a corner, in double) less 2^-21 times the
+// largest such magnitude is a lower bound of every computed depth. A plane
+// of constant depth (dz1 = dz2 = 0) computes z0 exactly.
+template <int L, bool Persp, bool Wide>
+[[gnu::always_inline]] inline void raster_blocked(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
+                                                  typename Lanes<L>::U& lane_passes,
+                                                  typename Lanes<L>::U& lane_tested) {
+  std::uint32_t sx[3], sy[3], box[3], unbias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
+    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
+    box[k] = Wide ? 0u : edge_at_box(t, k);
+    unbias[k] = ((t.top_left >> k) & 1u) ? 0u : 1u;
+  }
+  const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
+  const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
+  const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
+  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
+  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
+  for (int by = by_first; by <= by_last; ++by) {
+    const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
+    for (int bx = bx_first; bx <= bx_last; ++bx) {
+      const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
+      const int cxs[2] = {cx0, cx1}, cys[2] = {cy0, cy1};
+      bool outside = false, inside = true;
+      double zlo = 0.0, mag = 0.0;
+      std::int64_t e[3][4];  // biased edge values (negative = outside), as the row loops compute them
+      for (int k = 0; k < 3; ++k) {
+        int negative = 0;
+        for (int c = 0; c < 4; ++c) {
+          if constexpr (Wide) {
+            e[k][c] = edge_value(t, k, std::int64_t{cxs[c & 1]} * kSubpixel + kHalfPixel,
+                                 std::int64_t{cys[c >> 1]} * kSubpixel + kHalfPixel) - std::int64_t{unbias[k]};
+          } else {
+            const std::uint32_t dx = static_cast<std::uint32_t>(cxs[c & 1] - t.x0), dy = static_cast<std::uint32_t>(cys[c >> 1] - t.y0);
+            e[k][c] = static_cast<std::int32_t>(box[k] + dx * sx[k] + dy * sy[k]);  // exact: the piece is narrow
+          }
+          negative += e[k][c] < 0;
+        }
+        outside |= negative == 4;
+        inside &= negative == 0;
+      }
+      if (outside) continue;
+      const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x) + static_cast<std::size_t>(bx);
+      for (int c = 0; c < 4; ++c) {
+        const double f1 = double(e[1][c]) + unbias[1], f2 = double(e[2][c]) + unbias[2];
+        const double z = z0 + f1 * dz1 + f2 * dz2;
+        const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
+        zlo = c == 0 ? z : std::min(zlo, z);
+        mag = std::max(mag, m);
+      }
+      if (!flat_depth) zlo -= mag * 0x1p-21;
+      if (zlo >= double(tile.zmax[b])) continue;
+      const Span block{std::max(s.px0, cx0), std::max(s.py0, cy0), std::min(s.px1, cx1), std::min(s.py1, cy1)};
+      if constexpr (Wide)
+        raster_wide_lanes<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      else
+        raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      // Tighten the bound where it can drop: the piece covered the whole
+      // block (every center now holds its depth or a nearer one), or the
+      // block still had its cleared bound (pieces that each cover part of
+      // it, e.g. the two triangles of a quad, may have covered it together).
+      if (inside || tile.zmax[b] == 1.0f) {
+        float zm = 0.0f;
+        const float* depth = tile.depth.data();
+        for (int y = cy0; y <= cy1; ++y) {
+          const float* row = depth + static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
+                             static_cast<std::size_t>(cx0 - tile.x0);
+          for (int x = 0; x <= cx1 - cx0; ++x) zm = std::max(zm, row[x]);
+        }
+        tile.zmax[b] = zm;
+      }
+    }
+  }
+}
+
 [[gnu::always_inline]] inline bool clip_span(const TriSetup& t, const TileBuffers& tile, Span& s) {
   s.px0 = std::max<int>(t.x0, tile.x0), s.px1 = std::min<int>(t.x1, tile.x0 + tile.w - 1);
   s.py0 = std::max<int>(t.y0, tile.y0), s.py1 = std::min<int>(t.y1, tile.y0 + tile.h - 1);
@@ -348,7 +433,7 @@ template <int L, bool Persp>
   std::uint64_t fragments = 0;
   const std::size_t ti = static_cast<std::size_t>(tile_index);
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
-    // Per-lane pass counts of narrow pieces, summed every kFlushPieces
+    // Per-lane pass and test counts of the lane paths, summed every kFlushPieces
     // pieces: a piece adds at most rows x groups <= 1024 x 256 = 2^18 to a
     // lane, so 4096 pieces stay below 2^32.
     typename Lanes<L>::U lane_passes{}, lane_tested{};
@@ -372,20 +457,21 @@ template <int L, bool Persp>
       }
       Span s;
       if (!clip_span(t, tile, s)) continue;
-      if (t.wide)
-        fragments += raster_wide(t, tile, id, s, Persp);
-      else {
-        if (tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels)
-          raster_blocked<L, Persp>(t, tile, id, s, lane_passes, lane_tested);
-        else
-          raster_narrow<L, Persp>(t, tile, id, s, lane_passes, lane_tested);
-        if (++since_flush == kFlushPieces) {
-          fragments += lane_sum<L>(lane_passes);
-          tile.tested += lane_sum<L>(lane_tested);
-          lane_passes = lane_tested = typename Lanes<L>::U{};
-          since_flush = 0;
-          if (tile.tested > tile.tested_limit) break;  // over the work budget: the renderer reports it
-        }
+      const bool blocked = tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels;
+      if (blocked && t.wide)
+        raster_blocked<L, Persp, true>(t, tile, id, s, lane_passes, lane_tested);
+      else if (blocked)
+        raster_blocked<L, Persp, false>(t, tile, id, s, lane_passes, lane_tested);
+      else if (t.wide)
+        raster_wide_lanes<L, Persp, false>(t, tile, id, s, lane_passes, lane_tested);
+      else
+        raster_narrow<L, Persp>(t, tile, id, s, lane_passes, lane_tested);
+      if (++since_flush == kFlushPieces) {
+        fragments += lane_sum<L>(lane_passes);
+        tile.tested += lane_sum<L>(lane_tested);
+        lane_passes = lane_tested = typename Lanes<L>::U{};
+        since_flush = 0;
+        if (tile.tested > tile.tested_limit) break;  // over the work budget: the renderer reports it
       }
     }
     fragments += lane_sum<L>(lane_passes);

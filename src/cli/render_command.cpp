@@ -39,6 +39,7 @@ struct NumberFlags {
   std::string crease;
   std::string threads, frames, tile;
   LimitFlags limits;  // --max-size ... --max-corners (cli/limit_flags.h)
+  std::string max_fragments;  // the renderer's work budget (RenderSettings::max_fragments)
 };
 
 struct RenderArgs {
@@ -48,6 +49,7 @@ struct RenderArgs {
   NumberFlags text;
   std::optional<float> crease;
   int threads = 0, frames = 0, tile = 128;
+  std::uint64_t max_fragments = kDefaultMaxFragments;
   bool no_renormalize = false;
   Limits limits;
 };
@@ -69,6 +71,7 @@ void parse_numbers(RenderArgs& a) {
   if (!t.frames.empty()) a.frames = static_cast<int>(count_flag(t.frames, "--frames", 0, 1000000));
   if (!t.tile.empty()) a.tile = static_cast<int>(count_flag(t.tile, "--tile-size", 4, 1024));
   apply_limit_flags(t.limits, a.limits);
+  if (!t.max_fragments.empty()) a.max_fragments = count_flag(t.max_fragments, "--max-fragments", 1, ~0ull);
 }
 
 std::string lower_extension(const std::string& path) {
@@ -158,6 +161,7 @@ int run(RenderArgs& a) {
   RenderSettings base;
   base.threads = a.threads;
   base.tile_size = a.tile;
+  base.max_fragments = a.max_fragments;
   base.renormalize = !a.no_renormalize;
   if (a.interpolation == "affine") base.perspective_correct = false;
   else if (!a.interpolation.empty() && a.interpolation != "perspective")
@@ -252,6 +256,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
   cmd->add_option("--crease-angle", args->text.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
   add_limit_flags(*cmd, args->text.limits, LimitSet::models);
+  cmd->add_option("--max-fragments", args->text.max_fragments, "limit: covered pixels depth-tested in one frame (default 50000000000)");
   cmd->callback([args, &exit_code]() { exit_code = guarded([&] { return run(*args); }); });
 }
 

@@ -85,6 +85,7 @@ struct DiffMemoryInputs {
   const ImageInfo* mask_a = nullptr;
   const ImageInfo* mask_b = nullptr;
   bool heatmap = false, side_by_side = false;
+};
 std::uint64_t diff_memory_estimate(const DiffMemoryInputs& in);
 
 // The heatmap scale used when none is given: the largest finite error, or

@@ -9,14 +9,10 @@ import os
 from collections.abc import Mapping
 
 from . import _core
-from ._core import (Frame, Mesh, ShadelabWarning, diff, gen, heatmap, load_obj, models, read_image,
+from ._core import (Frame, Mesh, ShadelabWarning, diff, gen, heatmap, load_obj, load_plugin, models, read_image,
                     write_image)
 
-# INTEGRATION POINT (branch `illum`): once python/src/models.cpp binds
-# load_plugin (shadelab::load_illumination_plugin), add it to the import above
-# and to __all__ below.
-
-__all__ = ["Frame", "Mesh", "ShadelabWarning", "diff", "gen", "heatmap", "load_obj", "models", "read_image",
+__all__ = ["Frame", "Mesh", "ShadelabWarning", "diff", "gen", "heatmap", "load_obj", "load_plugin", "models", "read_image",
            "render", "render_exact", "write_image"]
 
 

@@ -1,7 +1,10 @@
 // shadelab.models(): the illumination models the renderer knows, with the
 // parameters each declares.
+#include <dlfcn.h>
+
 #include "bindings.h"
 #include "shadelab/illumination.h"
+#include "shadelab/illumination_model.h"
 
 namespace shadelab::python {
 
@@ -34,14 +37,23 @@ void bind_models(py::module_& m) {
       "The illumination models (the scene's shading.lighting values), each a dict: name, summary, params (a list "
       "of {name, summary, default, min, max, min_open, max_open}; empty for the lecture's models).");
 
-  // INTEGRATION POINT (branch `illum`): shadelab.load_plugin(path) binds
-  // shadelab::load_illumination_plugin(const std::string& path) once the
-  // plugin mechanism is merged. Add here, with its header included above:
-  //   m.def("load_plugin", [](const std::string& path) {
-  //     py::gil_scoped_release release;
-  //     shadelab::load_illumination_plugin(path);
-  //   }, py::arg("path"), "Loads an illumination-model plugin; its models then appear in models().");
-  // and re-export it in python/shadelab/__init__.py (marked there too).
+  m.def(
+      "load_plugin",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        // Python loads extension modules with RTLD_LOCAL, so a plugin could
+        // not resolve the shadelab symbols this module carries: make them
+        // global first (RTLD_NOLOAD only changes the flags of this module).
+        Dl_info self{};
+        if (dladdr(reinterpret_cast<void*>(&bind_models), &self) && self.dli_fname)
+          if (void* h = dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL)) dlclose(h);
+        load_illumination_plugin(path.c_str());
+      },
+      py::arg("path"),
+      "Loads an illumination-model plugin (a shared object built with SHADELAB_REGISTER_ILLUMINATION_MODEL, as "
+      "`shadelab --plugin`); its models then appear in models() and as shading.lighting. Raises FileNotFoundError "
+      "for a missing file and ValueError for one that is refused (another shadelab version, not a plugin, a name "
+      "already taken, already loaded).");
 }
 
 }  // namespace shadelab::python

@@ -6,6 +6,7 @@
 #include <dlfcn.h>
 
 #include <cstring>
+#include <mutex>
 #include <set>
 
 #include "illumination/registry_detail.h"
@@ -15,6 +16,10 @@
 namespace shadelab {
 
 void load_illumination_plugin(const char* path) {
+  // One plugin at a time: its registrations are staged in a global while its
+  // initializers run.
+  static std::mutex loading;
+  std::lock_guard<std::mutex> lock(loading);
   if (void* loaded = dlopen(path, RTLD_NOW | RTLD_NOLOAD)) {  // its initializers would not run again
     dlclose(loaded);
     throw InputError(path, 0, "this plugin is already loaded");

@@ -4,6 +4,8 @@
 // and plugins register through the same add_illumination_model.
 #include <cstring>
 #include <deque>
+#include <mutex>
+#include <shared_mutex>
 #include <stdexcept>
 
 #include "illumination/registry_detail.h"
@@ -38,6 +40,15 @@ Registry& registry() {
   return r;
 }
 
+// Readers (every render looks its model up) share it; a registration after
+// start-up (a program's own model, a plugin loaded while other threads
+// render, e.g. from Python) takes it alone. The deque keeps the addresses
+// find_illumination_model handed out valid across additions.
+std::shared_mutex& registry_mutex() {
+  static std::shared_mutex m;
+  return m;
+}
+
 IlluminationModel to_model(const detail::ModelEntry& e, const std::string& origin) {
   IlluminationModel m;
   m.info.name = e.name;
@@ -67,6 +78,8 @@ void detail::add_illumination_model(const char* abi, const ModelEntry& entry) {
     throw std::logic_error(std::string("an illumination model built against shadelab ") + abi + " registers in shadelab " +
                            SHADELAB_VERSION);
   Registry& r = g_building ? *g_building : registry();
+  std::unique_lock<std::shared_mutex> lock(registry_mutex(), std::defer_lock);
+  if (!g_building) lock.lock();  // the built-ins register inside registry()'s one-time construction
   for (const IlluminationModel& m : r.models)
     if (m.info.name == entry.name)
       throw std::logic_error(std::string("two illumination models are named '") + entry.name + "'");
@@ -80,20 +93,26 @@ void begin_staging(std::vector<StagedModel>& out) {
 void end_staging() { g_staging = nullptr; }
 
 void commit_staged(std::vector<StagedModel>& staged, const std::string& origin) {
+  Registry& r = registry();
+  std::unique_lock<std::shared_mutex> lock(registry_mutex());
   for (StagedModel& s : staged) {
     s.model.info.origin = origin;
-    registry().models.push_back(std::move(s.model));
+    r.models.push_back(std::move(s.model));
   }
 }
 
 std::vector<IlluminationInfo> illumination_models() {
+  Registry& r = registry();
+  std::shared_lock<std::shared_mutex> lock(registry_mutex());
   std::vector<IlluminationInfo> out;
-  for (const IlluminationModel& m : registry().models) out.push_back(m.info);
+  for (const IlluminationModel& m : r.models) out.push_back(m.info);
   return out;
 }
 
 const IlluminationModel* find_illumination_model(std::string_view name) {
-  for (const IlluminationModel& m : registry().models)
+  Registry& r = registry();
+  std::shared_lock<std::shared_mutex> lock(registry_mutex());
+  for (const IlluminationModel& m : r.models)
     if (m.info.name == name) return &m;
   return nullptr;
 }

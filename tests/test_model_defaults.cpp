@@ -1,0 +1,54 @@
+// Issue 14: a user's own OBJ model looks right with no flags. Each shared
+// model (../shared/models) rendered at 400x300 with nothing but its path must
+// be neither blown out nor black, fill the frame and not touch its border.
+// Skipped (loudly) when the folder is absent.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "image_measures.h"
+#include "shadelab/render.h"
+#include "shadelab/scene_file.h"
+
+using namespace shadelab;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<fs::path> shared_models() {
+  std::vector<fs::path> out;
+  const fs::path root(SHADELAB_SHARED_MODELS);
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(root, ec))
+    if (e.path().extension() == ".obj") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(ModelDefaults, SharedModelsLookRightWithNoFlags) {
+  const auto models = shared_models();
+  if (models.empty()) GTEST_SKIP() << "SKIPPED: " << SHADELAB_SHARED_MODELS << " not found; the default-look measures did not run";
+  for (const fs::path& path : models) {
+    SceneSpec spec;
+    spec.model = path.string();
+    RenderSettings base;
+    base.width = 400, base.height = 300;
+    const ResolvedScene rs = resolve_scene(spec, base, Limits{});
+    const Frame frame = render(rs.scene, rs.settings);
+    const shadelab::testing::FrameMeasures m = shadelab::testing::measure_frame(frame);
+    const std::string name = path.parent_path().filename().string() + "/" + path.filename().string();
+    std::printf("  %-40s %s\n", name.c_str(), shadelab::testing::measures_row(m).c_str());
+    ASSERT_GT(m.covered, 0u) << name;
+    EXPECT_LE(m.saturated, 0.10) << name;
+    EXPECT_LE(m.black, 0.25) << name;
+    EXPECT_GE(m.mean_luminance, 0.12) << name;
+    EXPECT_LE(m.mean_luminance, 0.85) << name;
+    EXPECT_GE(m.span, 0.65) << name;
+    EXPECT_LE(m.border, 0.01) << name;
+  }
+}

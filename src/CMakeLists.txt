@@ -16,6 +16,7 @@ add_library(shadelab_core
   pipeline/build_info.cpp
   core/camera.cpp
   io/obj_loader.cpp
+  io/mtl_policy.cpp
   io/image_io.cpp
   io/scene_file.cpp
   gen/generators.cpp

@@ -302,6 +302,13 @@ TEST_F(ObjLoaderLimits, Memory) {
 
 using ObjLoaderMtl = ObjLoaderFixture;
 
+// The literal mapping: these tests check what the loader read from the MTL.
+ObjLoadOptions raw_mtl() {
+  ObjLoadOptions o;
+  o.mtl = shadelab::MtlMapping::raw;
+  return o;
+}
+
 const char* kTwoQuads =
     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n";
 
@@ -311,7 +318,7 @@ TEST_F(ObjLoaderMtl, PerFaceMaterialsMapToVertexMaterial) {
             "newmtl blue\n  Ka 0 0 0.2\n\tKd 0.1 0.1 0.8\nKs 0 0 0\nNs 8\n");
   const std::string p = dir.write("m.obj", std::string("mtllib m.mtl\n") + kTwoQuads +
                                                "usemtl red\nf 1 2 3 4\nusemtl blue\nf 2 5 6 3\n");
-  const ObjLoadResult r = load_obj(p);
+  const ObjLoadResult r = load_obj(p, raw_mtl());
   EXPECT_TRUE(r.warnings.empty()) << all_warnings(r);
   const Mesh& m = r.mesh;
   ASSERT_EQ(m.materials.size(), 2u);  // no face needs the default one
@@ -365,7 +372,8 @@ TEST_F(ObjLoaderMtl, MissingFieldsAndShortForms) {
             "newmtl b\nKa 0.2 0.3 0.4 # comment\nKs 0.25 # comment\n"
             "newmtl  c\nNs 10\n");                     // two blanks: the name is still "c"
   const ObjLoadResult r = load_obj(dir.write("m.obj", std::string("mtllib m.mtl\n") + kTwoQuads +
-                                                          "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\nusemtl c\nf 2 5 6\n"));
+                                                          "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\nusemtl c\nf 2 5 6\n"),
+                                   raw_mtl());
   EXPECT_TRUE(r.warnings.empty()) << all_warnings(r);
   const auto& ms = r.mesh.materials;
   ASSERT_EQ(ms.size(), 3u);
@@ -395,7 +403,8 @@ TEST_F(ObjLoaderMtl, BrokenNumbersWarnAndFallBack) {
                                     "newmtl word\nNs shiny\n");
   const ObjLoadResult r = load_obj(dir.write("m.obj", std::string("mtllib m.mtl\n") + kTwoQuads +
                                                           "usemtl bad\nf 1 2 3\nusemtl big\nf 1 3 4\n"
-                                                          "usemtl word\nf 2 5 6\n"));
+                                                          "usemtl word\nf 2 5 6\n"),
+                                   raw_mtl());
   const shadelab::Material def;
   const auto& ms = r.mesh.materials;
   ASSERT_EQ(ms.size(), 3u);

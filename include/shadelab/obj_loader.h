@@ -9,8 +9,14 @@
 
 namespace shadelab {
 
+// How MTL values become the lecture's constants (docs/scene-format.md,
+// "Material policy"): `policy` maps them the way OpenGL viewers, Blender and
+// three.js show such files; `raw` uses Ka, Kd, Ks and Ns literally.
+enum class MtlMapping { policy, raw };
+
 struct ObjLoadOptions {
   Limits limits;
+  MtlMapping mtl = MtlMapping::policy;
   // Split smooth normals where adjacent faces meet at more than this angle
   // (degrees); <= 0 or >= 180 disables creases. Only used when the file has
   // no normals.

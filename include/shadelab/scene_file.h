@@ -14,6 +14,7 @@
 #include "shadelab/light.h"
 #include "shadelab/limits.h"
 #include "shadelab/material.h"
+#include "shadelab/obj_loader.h"
 #include "shadelab/render.h"
 #include "shadelab/scene.h"
 
@@ -22,6 +23,7 @@ namespace shadelab {
 struct SceneSpec {
   std::optional<std::string> model;  // OBJ path (relative paths: relative to the scene file)
   std::optional<float> crease_angle_deg;  // split computed normals above this angle (OBJ without normals)
+  std::optional<MtlMapping> mtl;          // how MTL values map to k_a, k_d, k_s, m (default: policy)
   // camera
   std::optional<glm::vec3> eye, target, up;
   std::optional<float> fov_y_deg, near, far;
@@ -46,6 +48,9 @@ SceneSpec parse_scene_json_text(const std::string& text, const std::string& path
 
 // `over` wins wherever it says something.
 void merge_spec(SceneSpec& base, const SceneSpec& over);
+
+// "policy" | "raw"; false for anything else.
+bool parse_mtl_mapping(const std::string& name, MtlMapping& out);
 
 // Parsers for the CLI's compact forms; they throw UsageError with the reason.
 glm::vec3 parse_vec3(const std::string& text, const std::string& what);  // "X,Y,Z"

@@ -42,6 +42,7 @@
 #include <glm/geometric.hpp>
 #include <tiny_obj_loader.h>
 
+#include "io/mtl_policy.h"
 #include "shadelab/error.h"
 
 namespace shadelab {
@@ -486,7 +487,7 @@ struct FieldScan {
 };
 
 struct MaterialScan {
-  FieldScan ka, kd, ks, ns;
+  FieldScan ka, kd, ks, ns, illum;
 };
 
 // The number syntax tinyobj's parser understands ("1", "-.5", "2.5E-3");
@@ -551,6 +552,8 @@ std::vector<MaterialScan> scan_mtl(const Buffer& b) {
     const std::ptrdiff_t n = e - s;
     if (n >= 7 && std::memcmp(s, "newmtl", 6) == 0 && is_blank(s[6])) {
       out.emplace_back();
+    } else if (!out.empty() && n >= 6 && std::memcmp(s, "illum", 5) == 0 && is_blank(s[5])) {
+      out.back().illum = scan_field(s + 6, e, l, 1);
     } else if (!out.empty() && n >= 3 && is_blank(s[2])) {
       MaterialScan& m = out.back();
       if (s[0] == 'K' && s[1] == 'a') m.ka = scan_field(s + 3, e, l, 3);
@@ -576,11 +579,11 @@ std::string trim(std::string s) {
 // Ns gets shadelab's default shininess: tinyobj's 1 is not a value anyone
 // wrote, and would spread the highlight over the whole lit side.
 Material convert_material(const tinyobj::material_t& tm, const MaterialScan& scan, const std::string& mtl_path,
-                          Warnings& warnings) {
+                          MtlMapping mapping, Warnings& warnings) {
   const Material defaults;
-  Material m;
-  m.name = trim(tm.name);
-  const std::string who = "material '" + m.name + "': ";
+  MtlValues m;
+  const std::string name = trim(tm.name);
+  const std::string who = "material '" + name + "': ";
 
   auto color = [&](const char* key, const tinyobj::real_t* v, const FieldScan& f, glm::vec3 def) -> glm::vec3 {
     if (f.state == FieldScan::missing) {
@@ -610,27 +613,43 @@ Material convert_material(const tinyobj::material_t& tm, const MaterialScan& sca
   m.kd = color("Kd", tm.diffuse, scan.kd, defaults.kd);
   m.ks = color("Ks", tm.specular, scan.ks, defaults.ks);
 
+  // Ke: tinyobj gives 0 when absent or unparsable, which is what "no
+  // emission" means anyway; only the value's range is ours to check.
+  {
+    const glm::vec3 ke(static_cast<float>(tm.emission[0]), static_cast<float>(tm.emission[1]),
+                       static_cast<float>(tm.emission[2]));
+    const bool bad = !(std::isfinite(ke.x) && std::isfinite(ke.y) && std::isfinite(ke.z)) || ke.x < 0.0f ||
+                     ke.y < 0.0f || ke.z < 0.0f;
+    if (bad) warnings.add(at(mtl_path, 0) + who + "Ke " + vec_str(ke.x, ke.y, ke.z) + " has a negative or non-finite component; ignored");
+    m.ke = bad ? glm::vec3(0.0f) : glm::min(ke, glm::vec3(kMaxCoefficient));
+  }
+  if (scan.illum.state == FieldScan::ok) m.illum = tm.illum;
+
   const FieldScan& ns = scan.ns;
+  m.has_ns = ns.state != FieldScan::missing;
+  float& shininess = m.ns;
   if (ns.state == FieldScan::missing) {
-    m.shininess = defaults.shininess;
+    shininess = defaults.shininess;
   } else {
     const std::string where = at(mtl_path, ns.line) + who + "Ns ";
     const float s = static_cast<float>(tm.shininess);
     if (ns.state == FieldScan::broken || !std::isfinite(s)) {
       warnings.add(where + (ns.state == FieldScan::broken ? ns.problem : num(s) + " is not finite") +
                    "; using the default " + num(defaults.shininess));
-      m.shininess = defaults.shininess;
+      shininess = defaults.shininess;
     } else if (s < 0.0f) {
       warnings.add(where + num(s) + " is negative; using 0");
-      m.shininess = 0.0f;
+      shininess = 0.0f;
     } else if (s > kMaxShininess) {
       warnings.add(where + num(s) + " is implausibly large; clamped to " + num(kMaxShininess));
-      m.shininess = kMaxShininess;
+      shininess = kMaxShininess;
     } else {
-      m.shininess = s;
+      shininess = s;
     }
   }
-  return m;
+  Material out = map_mtl(m, mapping);
+  out.name = name;
+  return out;
 }
 
 // Resolves `mtllib` names inside the OBJ's folder and reads only regular
@@ -641,9 +660,9 @@ Material convert_material(const tinyobj::material_t& tm, const MaterialScan& sca
 // every file of that name's line, each file once per OBJ.
 class SafeMtlReader : public tinyobj::MaterialReader {
  public:
-  SafeMtlReader(const std::string& obj_path, const Limits& limits, const ObjScan& scan, Warnings& warnings,
-                std::vector<Material>& materials)
-      : obj_path_(obj_path), limits_(limits), scan_(scan), warnings_(warnings), materials_(materials) {
+  SafeMtlReader(const std::string& obj_path, const Limits& limits, MtlMapping mapping, const ObjScan& scan,
+                Warnings& warnings, std::vector<Material>& materials)
+      : obj_path_(obj_path), limits_(limits), mapping_(mapping), scan_(scan), warnings_(warnings), materials_(materials) {
     obj_dir_ = fs::path(obj_path).parent_path();
     if (obj_dir_.empty()) obj_dir_ = ".";
   }
@@ -741,7 +760,7 @@ class SafeMtlReader : public tinyobj::MaterialReader {
       return false;
     }
     for (std::size_t i = 0; i < local.size(); ++i) {
-      Material m = convert_material(local[i], scans[i], mtl_path, warnings_);
+      Material m = convert_material(local[i], scans[i], mtl_path, mapping_, warnings_);
       // tinyobj keeps blanks after "newmtl " ("newmtl  Lights" is named
       // " Lights"), while usemtl names are trimmed; register the trimmed name.
       // As in tinyobj, the first material of a name wins.
@@ -755,6 +774,7 @@ class SafeMtlReader : public tinyobj::MaterialReader {
   std::string obj_path_;
   fs::path obj_dir_;
   const Limits& limits_;
+  MtlMapping mapping_;
   const ObjScan& scan_;
   Warnings& warnings_;
   std::vector<Material>& materials_;  // ours, in step with tinyobj's list
@@ -1045,7 +1065,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
   {
     std::vector<tinyobj::material_t> tiny_materials;
     std::string warn, err;
-    SafeMtlReader reader(path, limits, scan, warnings, materials);
+    SafeMtlReader reader(path, limits, options.mtl, scan, warnings, materials);
     BufferStreambuf sb(buf);
     std::istream in(&sb);
     if (!tinyobj::LoadObj(&attrib, &shapes, &tiny_materials, &warn, &err, &in, &reader, /*triangulate=*/false,

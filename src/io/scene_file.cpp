@@ -577,7 +577,7 @@ glm::mat4 read_transform(const Reader& r, const Node& n) {
 
 SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file) {
   SceneSpec s;
-  r.keys(root, {"comment", "model", "crease_angle", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
+  r.keys(root, {"comment", "model", "crease_angle", "mtl", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
   if (auto v = r.get(root, "comment")) r.string(*v);
   if (auto v = r.get(root, "model")) {
     const std::string model = r.string(*v);
@@ -589,6 +589,12 @@ SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file)
   if (auto v = r.get(root, "crease_angle")) {
     s.crease_angle_deg = r.number(*v);
     if (!(*s.crease_angle_deg >= 0.0f && *s.crease_angle_deg <= 180.0f)) r.fail(*v, "must be in [0, 180] degrees");
+  }
+  if (auto v = r.get(root, "mtl")) {
+    const std::string name = r.string(*v);
+    MtlMapping mapping;
+    if (!parse_mtl_mapping(name, mapping)) r.fail(*v, "'" + name + "' is not an MTL mapping (policy, raw)");
+    s.mtl = mapping;
   }
   if (auto v = r.get(root, "camera")) read_camera(r, *v, s);
   if (auto v = r.get(root, "image")) read_image(r, *v, s);
@@ -699,6 +705,26 @@ Bounds transform_bounds(const Bounds& b, const glm::mat4& m) {
   return out;
 }
 
+// --mtl raw: once per kind, where the file's literal values (not ones the
+// user gave) make the equation blow out.
+void raw_mtl_warnings(const Mesh& mesh, const SceneSpec& spec, std::vector<std::string>& warnings) {
+  const glm::vec3 ia = spec.ambient.value_or(glm::vec3(1.0f));
+  const MaterialOverride& o = spec.material;
+  std::string white, flat_highlight;
+  for (const Material& m : mesh.materials) {
+    if (m.name == "default") continue;  // not from the file
+    const glm::vec3 a = m.ka * ia;
+    if (!o.has_ka && white.empty() && a.x >= 1.0f && a.y >= 1.0f && a.z >= 1.0f)
+      white = "material '" + m.name + "': Ka = " + vec(m.ka) + " with I_a = " + vec(ia) +
+              ": the ambient term alone is white (--mtl policy maps MTL values the way viewers show them)";
+    if (!o.has_shininess && !o.has_ks && flat_highlight.empty() && m.shininess < 1.0f && m.ks != glm::vec3(0.0f))
+      flat_highlight = "material '" + m.name + "': Ns = " + num(m.shininess) + " with Ks = " + vec(m.ks) +
+                       ": (h.n)^" + num(m.shininess) + " is about 1, so k_s is added at every lit point";
+  }
+  for (std::string* w : {&white, &flat_highlight})
+    if (!w->empty()) warnings.push_back(*w);
+}
+
 bool parallel(glm::vec3 a, glm::vec3 b) {
   const float la = glm::length(a), lb = glm::length(b);
   return !(glm::length(glm::cross(a, b)) > 1e-6f * la * lb);
@@ -787,6 +813,7 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   take(base.terms, over.terms);
   take(base.cull_back_faces, over.cull_back_faces);
   take(base.crease_angle_deg, over.crease_angle_deg);
+  take(base.mtl, over.mtl);
   const MaterialOverride& m = over.material;
   if (m.has_ka) base.material.has_ka = true, base.material.ka = m.ka;
   if (m.has_kd) base.material.has_kd = true, base.material.kd = m.kd;
@@ -795,6 +822,12 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
 }
 
 glm::vec3 parse_vec3(const std::string& text, const std::string& what) { return parse_vec3_view(text, what); }
+
+bool parse_mtl_mapping(const std::string& name, MtlMapping& out) {
+  if (name == "policy") return out = MtlMapping::policy, true;
+  if (name == "raw") return out = MtlMapping::raw, true;
+  return false;
+}
 
 glm::ivec2 parse_size(const std::string& text) {
   const std::string what = "--size";
@@ -967,9 +1000,11 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
     ObjLoadOptions options;
     options.limits = limits;
     if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
+    options.mtl = spec.mtl.value_or(MtlMapping::policy);
     ObjLoadResult loaded = load_obj(*spec.model, options);
     sc.mesh = std::move(loaded.mesh);
     out.warnings.insert(out.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+    if (options.mtl == MtlMapping::raw) raw_mtl_warnings(sc.mesh, spec, out.warnings);
   } else {
     sc.mesh = default_model();
   }

@@ -63,6 +63,12 @@ Mesh default_model();
 std::vector<Light> default_lights(const Camera& camera, const Bounds& bounds);
 // A camera that frames `bounds` with the given field of view and aspect ratio.
 Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect);
+// The default view of a model: looking along -kFramingView (from the front
+// right, above), with the target and distance chosen so the projected
+// vertices fill kFramingFill of the frame's width or height, centered.
+inline constexpr float kFramingFill = 0.9f;
+inline const glm::vec3 kFramingView{0.6f, 0.45f, 1.0f};
+Camera frame_mesh(const Mesh& mesh, const glm::mat4& model, float fov_y_deg, float aspect);
 
 // An analytic shape has no mesh to frame: give the camera, its clipping
 // planes and the default lights the shape's bounds instead, wherever `spec`

@@ -29,9 +29,14 @@ Material map_mtl(const MtlValues& v, MtlMapping mapping) {
   // ignores it, Blender reads it only as metallic for illum >= 3.
   const glm::vec3 left = glm::vec3(1.0f) - glm::clamp(m.ks, glm::vec3(0.0f), glm::vec3(1.0f));
   m.kd = (1.0f - kPolicyAmbientShare) * v.kd * left;
-  // Ke (emission) is a constant term, and the equation's only constant term
-  // is k_a I_a: with the default I_a = 1 the surface shows Ke on top.
-  m.ka = kPolicyAmbientShare * v.kd + v.ke;
+  // Light from all around (the ambient term) reaches the eye through the
+  // highlight's layer too: a uniform surround reflects about k_s of itself
+  // off a glossy surface, which is why glossy black paint or glass shows as
+  // grey, not black, in viewers that light with an environment (three.js
+  // with an environment map, Blender's world light). Ke (emission) is a
+  // constant term, and the equation's only constant term is k_a I_a: with
+  // the default I_a = 1 the surface shows Ke on top.
+  m.ka = kPolicyAmbientShare * (v.kd + m.ks) + v.ke;
   return m;
 }
 

@@ -974,6 +974,53 @@ Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect) {
   return c;
 }
 
+Camera frame_mesh(const Mesh& mesh, const glm::mat4& model, float fov_y_deg, float aspect) {
+  const Bounds bounds = transform_bounds(mesh_bounds(mesh), model);
+  Camera c = frame_bounds(bounds, fov_y_deg, aspect);  // checks the inputs; the fallback
+  const Sphere sphere = bounding_sphere(bounds);
+  // The camera's frame: d toward the eye, r right, u up.
+  const glm::dvec3 d = glm::normalize(glm::dvec3(kFramingView));
+  const glm::dvec3 r = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), d));
+  const glm::dvec3 u = glm::cross(d, r);
+  const double tan_v = std::tan(glm::radians(static_cast<double>(fov_y_deg)) / 2.0) * kFramingFill;
+  const double tan_h = tan_v * aspect;
+  std::vector<glm::dvec3> world(mesh.positions.size());
+  for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::dvec3(model * glm::vec4(mesh.positions[i], 1.0f));
+  glm::dvec3 target(sphere.center);
+  double distance = 0.0;
+  // For a fixed target, the nearest eye on the view line that holds every
+  // vertex p inside the narrowed frustum is max_p (s_p + |x_p| / tan) (s: p's
+  // offset toward the eye, x: across). Then move the target to the center
+  // of the projected extent and fit again.
+  for (int pass = 0; pass < 4; ++pass) {
+    double far_s = -1e300;
+    distance = 0.0;
+    for (const glm::dvec3& p : world) {
+      const glm::dvec3 q = p - target;
+      const double s = glm::dot(q, d);
+      far_s = std::max(far_s, s);
+      distance = std::max(distance, std::max(s + std::abs(glm::dot(q, r)) / tan_h, s + std::abs(glm::dot(q, u)) / tan_v));
+    }
+    distance = std::max(distance, far_s + 0.05 * sphere.radius);  // nothing at the eye
+    if (pass == 3) break;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const glm::dvec3& p : world) {
+      const glm::dvec3 q = p - target;
+      const double depth = distance - glm::dot(q, d);
+      const double x = glm::dot(q, r) / depth, y = glm::dot(q, u) / depth;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    target += distance * (0.5 * (x0 + x1) * r + 0.5 * (y0 + y1) * u);
+  }
+  if (!(std::isfinite(distance) && distance > 0.0)) return c;
+  c.target = glm::vec3(target);
+  c.eye = glm::vec3(target + distance * d);
+  c.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  near_far(glm::distance(c.eye, sphere.center), sphere.radius, c.near, c.far);
+  if (!std::isfinite(c.far)) throw UsageError("the model is too large to frame in float precision");
+  return c;
+}
+
 ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_settings, const Limits& limits) {
   ResolvedScene out;
 
@@ -1041,7 +1088,7 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
     out.warnings.push_back("the model has no vertices; the image will show only the background");
     sphere.center = framed.target;
   } else {
-    framed = frame_bounds(bounds, fov, aspect);
+    framed = frame_mesh(sc.mesh, sc.model, fov, aspect);
     sphere = bounding_sphere(bounds);
   }
   Camera& cam = sc.camera;

@@ -52,3 +52,28 @@ TEST(ModelDefaults, SharedModelsLookRightWithNoFlags) {
     EXPECT_LE(m.border, 0.01) << name;
   }
 }
+
+// The measurements behind the two-sided default (docs/scene-format.md):
+// each shared model with --two-sided off, on and auto. auto leaves at most
+// 1 % more of a model's pixels black than off (a back face lit with -n can
+// turn away from every light where its front faced one).
+TEST(ModelDefaults, TwoSidedModesMeasured) {
+  const auto models = shared_models();
+  if (models.empty()) GTEST_SKIP() << "SKIPPED: " << SHADELAB_SHARED_MODELS << " not found; the two-sided measures did not run";
+  for (const fs::path& path : models) {
+    SceneSpec spec;
+    spec.model = path.string();
+    RenderSettings base;
+    base.width = 400, base.height = 300;
+    ResolvedScene rs = resolve_scene(spec, base, Limits{});
+    const std::string name = path.parent_path().filename().string() + "/" + path.filename().string();
+    double black_off = 0;
+    for (TwoSided t : {TwoSided::off, TwoSided::on, TwoSided::automatic}) {
+      rs.settings.two_sided = t;
+      const shadelab::testing::FrameMeasures m = shadelab::testing::measure_frame(render(rs.scene, rs.settings));
+      std::printf("  %-40s %-4s %s\n", name.c_str(), two_sided_name(t), shadelab::testing::measures_row(m).c_str());
+      if (t == TwoSided::off) black_off = m.black;
+      if (t == TwoSided::automatic) EXPECT_LE(m.black, black_off + 0.01) << name;
+    }
+  }
+}

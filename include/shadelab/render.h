@@ -31,6 +31,15 @@ struct Terms {
   bool specular = true;  // sum_j I_j k_s max(n.h_j, 0)^m
 };
 
+// Two-sided lighting. `on` is OpenGL's GL_LIGHT_MODEL_TWO_SIDE: a triangle
+// seen from its back (clockwise on screen) is lit with -n, in Gouraud from a
+// second color per vertex computed with -n. `automatic` is `on` after
+// orienting each triangle's normals to its winding: a triangle whose vertex
+// normals point against it (normals written inward, as in some exports) is
+// lit on the side its winding says is outside. For a closed mesh whose
+// normals agree with its winding, all three give the same image.
+enum class TwoSided { off, on, automatic };
+
 // RenderSettings::threads above this is refused (OpenMP runtimes keep per-
 // thread data on the stack; ~1e5 threads overflow it).
 inline constexpr int kMaxThreads = 1024;
@@ -42,6 +51,7 @@ struct RenderSettings {
   std::string lighting = "blinn-phong";  // an illumination model name, see illumination.h
   Terms terms;
   bool cull_back_faces = false;  // off by default, as in OpenGL
+  TwoSided two_sided = TwoSided::off;  // off by default, as in OpenGL (scene files and the CLI default to automatic)
   int threads = 0;               // 0 = all hardware threads, at most kMaxThreads
   int tile_size = 128;           // pixels per tile side; changes speed, never the image (128 measured fastest at 1080p)
 
@@ -87,5 +97,7 @@ Frame render(const Scene& scene, const RenderSettings& settings);
 const char* shading_name(Shading s);   // "mask", "flat", "gouraud", "phong" (as the flags spell them)
 const char* shading_title(Shading s);  // "mask", "flat", "Gouraud", "Phong" (for captions and charts)
 bool parse_shading(const std::string& name, Shading& out);
+const char* two_sided_name(TwoSided t);  // "off", "on", "auto"
+bool parse_two_sided(const std::string& name, TwoSided& out);
 
 }  // namespace shadelab

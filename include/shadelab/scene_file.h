@@ -39,6 +39,7 @@ struct SceneSpec {
   std::optional<std::string> lighting;
   std::optional<Terms> terms;
   std::optional<bool> cull_back_faces;
+  std::optional<TwoSided> two_sided;    // default: automatic
 };
 
 // Parses a scene file. Unknown keys are errors with a suggestion; numbers are

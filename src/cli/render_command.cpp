@@ -41,7 +41,7 @@ struct NumberFlags {
 
 struct RenderArgs {
   std::string model, output, scene_file, depth_out, coverage_out, shape;
-  std::string mode, terms, interpolation, mtl;
+  std::string mode, terms, interpolation, mtl, two_sided;
   SceneFlags scene;  // camera, lights, material, size, lighting (shared with compare)
   NumberFlags text;
   std::optional<float> crease;
@@ -148,6 +148,15 @@ SceneSpec spec_from_flags(const RenderArgs& a) {
     s.shading = sh;
   }
   if (!a.terms.empty()) s.terms = parse_terms(a.terms);
+  if (!a.two_sided.empty()) {
+    TwoSided t;
+    if (!parse_two_sided(a.two_sided, t)) {
+      const std::string hint = closest(a.two_sided, {"on", "off", "auto"});
+      throw UsageError("unknown --two-sided '" + a.two_sided + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                       " (on, off, auto)");
+    }
+    s.two_sided = t;
+  }
   if (!a.mtl.empty()) {
     MtlMapping mapping;
     if (!parse_mtl_mapping(a.mtl, mapping)) {
@@ -285,6 +294,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (default 128; speed only, the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
+  cmd->add_option("--two-sided", args->two_sided, "auto (default) | on (OpenGL's two-sided lighting: back faces lit with -n) | off");
   cmd->add_option("--mtl", args->mtl, "policy (default: MTL values shown as viewers show them) | raw (Ka, Kd, Ks, Ns literally; docs/scene-format.md)");
   cmd->add_option("--crease-angle", args->text.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
   cmd->add_option("--max-size", args->text.max_size, "limit: image side in pixels (default 16384; the renderer takes at most 32768)");

@@ -449,7 +449,7 @@ void read_image(const Reader& r, const Node& n, SceneSpec& s) {
 }
 
 void read_shading(const Reader& r, const Node& n, SceneSpec& s) {
-  r.keys(n, {"mode", "lighting", "terms", "cull_back_faces"});
+  r.keys(n, {"mode", "lighting", "terms", "cull_back_faces", "two_sided"});
   if (auto v = r.get(n, "mode")) {
     const std::string name = r.string(*v);
     Shading mode;
@@ -475,6 +475,12 @@ void read_shading(const Reader& r, const Node& n, SceneSpec& s) {
     s.terms = t;
   }
   if (auto v = r.get(n, "cull_back_faces")) s.cull_back_faces = r.boolean(*v);
+  if (auto v = r.get(n, "two_sided")) {
+    const std::string name = r.string(*v);
+    TwoSided t;
+    if (!parse_two_sided(name, t)) r.fail(*v, "'" + name + "' is not a two-sided mode (on, off, auto)");
+    s.two_sided = t;
+  }
 }
 
 void read_material(const Reader& r, const Node& n, MaterialOverride& m) {
@@ -812,6 +818,7 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   take(base.lighting, over.lighting);
   take(base.terms, over.terms);
   take(base.cull_back_faces, over.cull_back_faces);
+  take(base.two_sided, over.two_sided);
   take(base.crease_angle_deg, over.crease_angle_deg);
   take(base.mtl, over.mtl);
   const MaterialOverride& m = over.material;
@@ -1033,6 +1040,7 @@ ResolvedScene resolve_scene(const SceneSpec& spec, const RenderSettings& base_se
   if (spec.lighting) st.lighting = *spec.lighting;
   if (spec.terms) st.terms = *spec.terms;
   if (spec.cull_back_faces) st.cull_back_faces = *spec.cull_back_faces;
+  st.two_sided = spec.two_sided.value_or(TwoSided::automatic);
   for (int side : {st.width, st.height})
     if (side < 1 || side > limits.max_image_side)
       throw UsageError("the image size " + std::to_string(st.width) + "x" + std::to_string(st.height) +

@@ -8,6 +8,9 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
 #include "illumination/registry.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
@@ -90,8 +93,9 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   // 1. vertices
   auto t0 = Clock::now();
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  const bool two_sided = settings.two_sided != TwoSided::off;
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       settings.shading, &env, &materials, model->shade};
+                       settings.shading, &env, &materials, model->shade, two_sided};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
@@ -107,7 +111,8 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (chunks.size() < chunk_count) chunks.resize(chunk_count);
   if (settings.shading == Shading::flat) flat_colors.resize(tri_count);
   SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
-                 flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles};
+                 flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
+                 settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f};
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
@@ -123,7 +128,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
   ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
-                   chunk_refs.data()};
+                   chunk_refs.data(), two_sided};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
@@ -200,6 +205,24 @@ const char* shading_title(Shading s) {
     case Shading::phong: return "Phong";
   }
   return "?";
+}
+
+const char* two_sided_name(TwoSided t) {
+  switch (t) {
+    case TwoSided::off: return "off";
+    case TwoSided::on: return "on";
+    case TwoSided::automatic: return "auto";
+  }
+  return "?";
+}
+
+bool parse_two_sided(const std::string& name, TwoSided& out) {
+  for (TwoSided t : {TwoSided::off, TwoSided::on, TwoSided::automatic})
+    if (name == two_sided_name(t)) {
+      out = t;
+      return true;
+    }
+  return false;
 }
 
 bool parse_shading(const std::string& name, Shading& out) {

@@ -26,6 +26,8 @@ struct PixelSource {
   const float *B0, *B1, *B2;          // the tile's barycentric weights
   const float* var;                   // varyings (kGouraudVaryings or kPhongVaryings floats a vertex)
 
+  // Two-sided lighting: is tile pixel i's piece lit with -n?
+  bool back(std::uint32_t i) const { return (*chunks)[piece_chunk(vis[i])].back[piece_index(vis[i])] != 0; }
   const PieceRef& piece(std::uint32_t i) const {
     const std::uint32_t id = vis[i];
     return chunk_refs[piece_chunk(id)][piece_index(id)];
@@ -252,6 +254,20 @@ struct Resolver {
     }
   }
 
+  // Two-sided: each vertex has its front color and then its back color; the
+  // piece's facing picks which three are interpolated.
+  void gouraud_two_sided() const {
+    constexpr std::size_t kStride = kGouraudTwoSidedVaryings;
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t i = tidx[j];
+      const PieceRef& t = src.piece(i);
+      float b0, b1, b2;
+      src.weights(t, i, b0, b1, b2);
+      const float* var = src.var + (src.back(i) ? kGouraudVaryings : 0);
+      lerp_color(var + t.v[0] * kStride, var + t.v[1] * kStride, var + t.v[2] * kStride, b0, b1, b2, &out[i].x);
+    }
+  }
+
   // One pass per pixel: piece, weights, vertex colors, color (no batch).
   void gouraud() const {
     const PixelSource s = src;  // a local copy: the color stores cannot change it, so it stays in registers
@@ -294,6 +310,9 @@ struct Resolver {
             sb.nx[j] = fn.x, sb.ny[j] = fn.y, sb.nz[j] = fn.z;
           }
       }
+      if (in.two_sided)
+        for (int j = 0; j < n; ++j)
+          if (src.back(ti[j])) sb.nx[j] = -sb.nx[j], sb.ny[j] = -sb.ny[j], sb.nz[j] = -sb.nz[j];
       const std::size_t mi = mat < in.materials->size() ? mat : 0;
       in.shade(*in.env, (*in.materials)[mi], sb, n);
       store_colors(sb, ti, n, out);
@@ -409,7 +428,7 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   switch (in.shading) {
     case Shading::mask:
     case Shading::flat: r.flat_or_mask(); break;
-    case Shading::gouraud: r.gouraud(); break;
+    case Shading::gouraud: in.two_sided ? r.gouraud_two_sided() : r.gouraud(); break;
     case Shading::phong: r.phong(); break;
   }
   // Pass 3: depth, coverage and colors to the frame, row by row.

@@ -34,6 +34,7 @@ struct ResolveInput {
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
   const PieceRef* const* chunk_refs;  // chunk_refs[c] = (*chunks)[c].refs.data()
+  bool two_sided = false;             // pieces marked in SetupChunk::back are lit with -n
 };
 
 // Per-thread scratch of the resolve stage, reused across tiles and frames;

@@ -60,11 +60,24 @@ inline constexpr bool kCanStream = false;  // no streaming stores: stream is alw
   out.tris.push_back(t);
 }
 
+// Two-sided lighting, automatic: do the triangle's vertex normals point
+// against its winding (their sum against the face's cross product)? In
+// object space; a mirroring model matrix flips both the winding and the
+// answer.
+bool normals_oppose_winding(const SetupInput& in, const glm::uvec3& v) {
+  if (in.two_sided != TwoSided::automatic) return false;
+  const Mesh& m = *in.mesh;
+  const glm::vec3 g = glm::cross(m.positions[v.y] - m.positions[v.x], m.positions[v.z] - m.positions[v.x]);
+  const bool oppose = glm::dot(m.normals[v.x] + m.normals[v.y] + m.normals[v.z], g) < 0.0f;
+  return oppose != in.mirrored;
+}
+
 struct Emitter {
   const SetupInput& in;
   SetupChunk& out;
   std::size_t& used;  // streaming: records in out.tris
   bool stream;        // see append_record
+  bool flip = false;  // two-sided, automatic: the current triangle's normals oppose its winding
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
   // pixel center or is culled. The cheap rejections come first: most
@@ -82,6 +95,7 @@ struct Emitter {
     // In window space (y down), a triangle that is counter-clockwise in NDC
     // (OpenGL's default front face) has a negative area here.
     if (in.cull_back_faces && area > 0) return false;
+    const bool back_facing = area > 0;
     glm::vec3 rows[3];
     if (remap_rows) std::copy(remap_rows, remap_rows + 3, rows);
     if (area < 0) {  // reorder so that the interior is on the positive side of every edge
@@ -177,6 +191,7 @@ struct Emitter {
       r.remap = kNoRemap;
     }
     out.refs.push_back(r);
+    if (in.two_sided != TwoSided::off) out.back.push_back(static_cast<std::uint8_t>(back_facing != flip));
     append_record(out, used, t, stream);
     return true;
   }
@@ -193,7 +208,7 @@ struct FlatShader {
 
   explicit FlatShader(const SetupInput& input) : in(input) {}
 
-  void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat) {
+  void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat, bool back) {
     if (n == kShadeBatch || (n > 0 && mat != material)) flush();
     material = mat;
     const float* va = &in.vb->varyings[idx.x * kFlatVaryings];
@@ -201,7 +216,8 @@ struct FlatShader {
     const float* vc = &in.vb->varyings[idx.z * kFlatVaryings];
     const glm::vec3 a(va[0], va[1], va[2]), b(vb[0], vb[1], vb[2]), c(vc[0], vc[1], vc[2]);
     const glm::vec3 centroid = (a + b + c) / 3.0f;
-    const glm::vec3 normal = safe_normalize(glm::cross(b - a, c - a));  // CCW winding faces outward
+    glm::vec3 normal = safe_normalize(glm::cross(b - a, c - a));  // CCW winding faces outward
+    if (back) normal = -normal;  // two-sided: lit from the side it is seen from
     batch.px[n] = centroid.x, batch.py[n] = centroid.y, batch.pz[n] = centroid.z;
     batch.nx[n] = normal.x, batch.ny[n] = normal.y, batch.nz[n] = normal.z;
     tris[n++] = tri;
@@ -389,7 +405,7 @@ struct FrontEnd {
 template <int L>
 [[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
                                              const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
-                                             SetupChunk& out, std::size_t& used, bool stream) {
+                                             SetupChunk& out, std::size_t& used, bool stream, int two_sided) {
   const bool swapped = f.swap[j] != 0;
   const ScreenVertex& b = swapped ? c0 : b0;
   const ScreenVertex& c = swapped ? b0 : c0;
@@ -407,6 +423,9 @@ template <int L>
   t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
   t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
   out.refs.push_back({{idx.x, swapped ? idx.z : idx.y, swapped ? idx.y : idx.z}, tri, kNoRemap});
+  // two_sided: -1 off, else whether the normals oppose the winding; a
+  // piece is back-facing when its vertices did not need swapping.
+  if (two_sided >= 0) out.back.push_back(static_cast<std::uint8_t>(!swapped != (two_sided != 0)));
   append_record(out, used, t, stream);
 }
 
@@ -424,7 +443,9 @@ template <int L>
     out.tris.clear();
   out.refs.clear();
   out.remaps.clear();
+  out.back.clear();
   out.clipped = 0;
+  const bool two_sided = in.two_sided != TwoSided::off;
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
@@ -468,11 +489,13 @@ template <int L>
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
       const glm::uvec3 v = idx[j];
       bool emitted = false;
+      emitter.flip = two_sided && normals_oppose_winding(in, v);
       if (kind[j] == 1) {
         if (fe.fast[j]) {
           emitted = fe.accept[j] != 0;
           if (emitted)
-            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, stream);
+            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, stream,
+                      two_sided ? int{emitter.flip} : -1);
         } else {
           ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
           std::uint32_t verts[3] = {v.x, v.y, v.z};
@@ -504,7 +527,8 @@ template <int L>
           emitted |= emitter.emit(s, original, t, rows);
         }
       }
-      if (emitted && is_flat) flat.add(t, v, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[v.x]);
+      if (emitted && is_flat)
+        flat.add(t, v, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[v.x], two_sided && out.back.back());
     }
   }
   flat.flush();

@@ -73,6 +73,7 @@ struct alignas(64) SetupChunk {  // threads fill neighbouring chunks: keep them 
   std::vector<TriSetup> tris;
   std::vector<PieceRef> refs;  // refs[i] belongs to tris[i]
   std::vector<ClipRemap> remaps;
+  std::vector<std::uint8_t> back;  // two-sided lighting only: back[i] = 1 if piece i is lit with -n
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> items;
   std::vector<std::uint32_t> tile_of_item;  // scratch for binning
@@ -101,6 +102,8 @@ struct SetupInput {
   ShadeFn shade;
   // Write the piece records with streaming stores (see kStreamRecordsMaxTriangles).
   bool stream_records = false;
+  TwoSided two_sided = TwoSided::off;
+  bool mirrored = false;  // the model matrix flips handedness (negative determinant)
 };
 
 // Meshes up to this many triangles get their piece records written with

@@ -9,10 +9,10 @@
 
 namespace shadelab {
 
-int varying_stride(Shading shading) {
+int varying_stride(Shading shading, bool two_sided) {
   switch (shading) {
     case Shading::flat: return static_cast<int>(kFlatVaryings);
-    case Shading::gouraud: return static_cast<int>(kGouraudVaryings);
+    case Shading::gouraud: return static_cast<int>(two_sided ? kGouraudTwoSidedVaryings : kGouraudVaryings);
     case Shading::phong: return static_cast<int>(kPhongVaryings);
     case Shading::mask: return 0;
   }
@@ -42,11 +42,21 @@ void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatc
       std::copy_n(w.nx + j0, m, run.nx), std::copy_n(w.ny + j0, m, run.ny), std::copy_n(w.nz + j0, m, run.nz);
       b = &run;
     }
+    const std::size_t stride = in.two_sided ? kGouraudTwoSidedVaryings : kGouraudVaryings;
     in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
     for (int j = j0; j < j1; ++j) {
       const int k = b == &w ? j : j - j0;
-      float* v = var + static_cast<std::size_t>(j) * kGouraudVaryings;
+      float* v = var + static_cast<std::size_t>(j) * stride;
       v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
+    }
+    if (in.two_sided) {  // the back side: the same points lit with -n
+      for (int k = 0; k < j1 - j0; ++k) b->nx[k] = -b->nx[k], b->ny[k] = -b->ny[k], b->nz[k] = -b->nz[k];  // b == &w only when j0 == 0
+      in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
+      for (int j = j0; j < j1; ++j) {
+        const int k = b == &w ? j : j - j0;
+        float* v = var + static_cast<std::size_t>(j) * stride + kGouraudVaryings;
+        v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
+      }
     }
     j0 = j1;
   }
@@ -171,7 +181,7 @@ TransformFn pick_transform() { return SHADELAB_PICK_KERNEL(transform_baseline, t
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   const Mesh& mesh = *in.mesh;
   const std::size_t n = mesh.positions.size();
-  out.stride = varying_stride(in.shading);
+  out.stride = varying_stride(in.shading, in.two_sided);
   out.screen.resize(n);
   out.outcode.resize(n);
   out.varyings.resize(n * static_cast<std::size_t>(out.stride));

@@ -28,6 +28,7 @@ struct ScreenVertex {
 // later stages interpolate, `stride` floats per vertex:
 //   flat:    world position (3)                  -> centroid and face normal per triangle
 //   gouraud: lit, clamped color (3), 0 (1)        -> interpolated per pixel
+//            two-sided: then the color lit with -n (3), 0 (1); the piece's facing picks one
 //   phong:   world position (3), normal (3), 0 (2) -> interpolated, then shaded per pixel
 //   mask:    nothing
 // The zero padding makes a gouraud vertex one 16-byte and a phong vertex one
@@ -52,11 +53,14 @@ struct VertexStageInput {
   const ShadeEnv* env;                        // gouraud only
   const std::vector<ShadeMaterial>* materials;  // gouraud only
   ShadeFn shade;                              // gouraud only
+  bool two_sided = false;                     // gouraud: also the color lit with -n (see TwoSided)
 };
 
 // Floats per vertex in VertexBuffers::varyings for each mode (see above).
+// Two-sided Gouraud keeps two colors a vertex: lit with n, then with -n.
 inline constexpr std::size_t kFlatVaryings = 3, kGouraudVaryings = 4, kPhongVaryings = 8;
-int varying_stride(Shading shading);
+inline constexpr std::size_t kGouraudTwoSidedVaryings = 2 * kGouraudVaryings;
+int varying_stride(Shading shading, bool two_sided = false);
 
 // The clip-space position of vertex i, as the vertex stage computed it
 // (glm's (m0 x + m1 y) + (m2 z + m3 w) with w = 1, like its lane loop).

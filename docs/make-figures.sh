@@ -66,6 +66,10 @@ cp "$BENCH_OUT/error_vs_triangles.svg" "$OUT/speed_error_vs_triangles.svg"
 cp "$BENCH_OUT/time_vs_triangles.svg" "$OUT/speed_time_vs_triangles.svg"
 cp "$BENCH_OUT/highlight_error_vs_triangles.svg" "$OUT/speed_highlight_vs_triangles.svg"
 
+# docs/models.md: every shared model rendered with no flags (skips itself
+# when ../shared/models is absent).
+SHADELAB="$S" sh docs/make-model-gallery.sh
+
 # Optional: real models, only where ../shared/models exists (public-domain Spot).
 SHARED=../shared/models
 if [ -f "$SHARED/spot/spot_control_mesh.obj" ] && [ -f "$SHARED/spot/spot_triangulated.obj" ]; then

@@ -42,8 +42,8 @@ TEST_F(MtlPolicy, ExporterDefaultsBecomeShadedMaterials) {
   const ObjLoadResult r = load_obj(obj);
   ASSERT_EQ(r.mesh.materials.size(), 4u);
   const auto& m = r.mesh.materials;
-  // Kd shared: 0.2 of it ambient, the rest diffuse after the highlight's share.
-  expect_vec(m[0].ka, glm::vec3(0.2f));
+  // Kd shared: 0.2 of it (and of k_s) ambient, the rest diffuse after the highlight's share.
+  expect_vec(m[0].ka, glm::vec3(0.2f * (1.0f + 0.2f)));  // the surround, through the diffuse and the highlight layers
   expect_vec(m[0].kd, glm::vec3(0.8f * 0.8f));
   expect_vec(m[0].ks, glm::vec3(0.2f));
   EXPECT_EQ(m[0].shininess, 10.0f);

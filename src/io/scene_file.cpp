@@ -1017,7 +1017,11 @@ Camera frame_mesh(const Mesh& mesh, const glm::mat4& model, float fov_y_deg, flo
       const double x = glm::dot(q, r) / depth, y = glm::dot(q, u) / depth;
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
-    target += distance * (0.5 * (x0 + x1) * r + 0.5 * (y0 + y1) * u);
+    // Off center by under 1 % of the frame: keep the box center (a sphere's
+    // tessellation would otherwise move it by a hair).
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    if (std::abs(cx) < 0.01 * tan_h && std::abs(cy) < 0.01 * tan_v) break;
+    target += distance * (cx * r + cy * u);
   }
   if (!(std::isfinite(distance) && distance > 0.0)) return c;
   c.target = glm::vec3(target);

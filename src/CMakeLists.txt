@@ -1,6 +1,7 @@
 # shadelab::core — the library: geometry in, image out. No CLI in here.
 add_library(shadelab_core
   core/mesh.cpp
+  core/texture.cpp
   core/suggest.cpp
   core/strict_parse.cpp
   analytic/ray_shapes.cpp
@@ -17,6 +18,7 @@ add_library(shadelab_core
   core/camera.cpp
   io/obj_loader.cpp
   io/mtl_policy.cpp
+  io/texture_file.cpp
   io/image_io.cpp
   io/scene_file.cpp
   gen/generators.cpp

@@ -366,6 +366,28 @@ TEST_F(ObjLoaderMtl, TinyobjWarningsAreSummarized) {
   EXPECT_EQ(r.mesh.triangle_count(), 30u);
 }
 
+TEST_F(ObjLoaderMtl, TextureMapsWarnAndFallBackToTheColors) {
+  dir.write("sub/m.mtl",
+            "newmtl here\nKd 1 0 0\nmap_Kd tex.png\n"
+            "newmtl gone\nKd 0 1 0\nmap_Kd missing.png\nmap_Ks spec.png\n"
+            "newmtl out\nKd 0 0 1\nmap_d ../outside.png\n"
+            "newmtl abs\nmap_Kd /etc/passwd\n");
+  dir.write("sub/tex.png", "x");
+  dir.write("outside.png", "x");
+  const ObjLoadResult r = load_obj(dir.write("sub/m.obj", std::string("mtllib m.mtl\n") + kTwoQuads +
+                                                              "usemtl here\nf 1 2 3\nusemtl gone\nf 1 3 4\n"
+                                                              "usemtl out\nf 2 5 6\nusemtl abs\nf 2 3 5\n"),
+                                   raw_mtl());
+  EXPECT_TRUE(has_warning(r, "material 'here': map_Kd 'tex.png': texture maps are not rendered yet; using Kd")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "material 'gone': map_Kd 'missing.png': ")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "missing.png: No such file or directory; using Kd")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "material 'gone': map_Ks 'spec.png': ")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "outside the model's folder; not read; opaque")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "map_Kd '/etc/passwd': absolute paths are not followed")) << all_warnings(r);
+  ASSERT_GE(r.mesh.materials.size(), 3u);
+  expect_vec_near(r.mesh.materials[0].kd, {1, 0, 0});  // the color, unchanged
+}
+
 TEST_F(ObjLoaderMtl, MissingFieldsAndShortForms) {
   dir.write("m.mtl",
             "newmtl a\nKd 0.5\n"                       // one value means grey
@@ -659,7 +681,7 @@ TEST(ObjLoaderSharedModels, LoadEveryModelWithSourcesCounts) {
       {"spot/spot_quadrangulated.obj", 5856, false, 1, nullptr},
       {"spot/spot_triangulated.obj", 5856, false, 1, nullptr},
       {"mori-knob/testObj.obj", 11970, true, 5, nullptr},
-      {"teapot/teapot.obj", 15704, false, 1, nullptr},
+      {"teapot/teapot.obj", 15704, false, 1, "map_Kd 'default.png': "},  // dangles on purpose (SOURCES.md)
       {"stanford-bunny/stanford-bunny.obj", 69451, false, 1, nullptr},
       {"sports-car/sportsCar.obj", 300603, true, 38, "Ka '0.0000c' is not a number"},
       {"armadillo/armadillo.obj", 345944, false, 1, nullptr},

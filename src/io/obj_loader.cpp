@@ -761,6 +761,7 @@ class SafeMtlReader : public tinyobj::MaterialReader {
     }
     for (std::size_t i = 0; i < local.size(); ++i) {
       Material m = convert_material(local[i], scans[i], mtl_path, mapping_, warnings_);
+      check_texture_maps(local[i], m.name, full.parent_path(), real_dir, mtl_path);
       // tinyobj keeps blanks after "newmtl " ("newmtl  Lights" is named
       // " Lights"), while usemtl names are trimmed; register the trimmed name.
       // As in tinyobj, the first material of a name wins.
@@ -769,6 +770,41 @@ class SafeMtlReader : public tinyobj::MaterialReader {
       materials_.push_back(std::move(m));
     }
     return true;
+  }
+
+  // Texture maps are not rendered yet: each map_Kd / map_Ks / map_d says so
+  // once, and one that cannot be read (missing, outside the model's folder)
+  // says why; the material's colors are used either way.
+  void check_texture_maps(const tinyobj::material_t& tm, const std::string& material, const fs::path& mtl_dir,
+                          const fs::path& real_dir, const std::string& mtl_path) {
+    const std::pair<const char*, const std::string*> maps[] = {
+        {"map_Kd", &tm.diffuse_texname}, {"map_Ks", &tm.specular_texname}, {"map_d", &tm.alpha_texname}};
+    for (const auto& [key, name] : maps) {
+      if (name->empty()) continue;
+      const std::string where = at(mtl_path, 0) + "material '" + material + "': " + key + " '" + *name + "': ";
+      const std::string fallback = key == std::string("map_Kd") ? "; using Kd" : key == std::string("map_Ks") ? "; using Ks" : "; opaque";
+      std::string file = *name;
+      for (char& c : file) c = c == '\\' ? '/' : c;
+      if (file[0] == '/' || (file.size() >= 2 && file[1] == ':')) {
+        warnings_.add(where + "absolute paths are not followed, only files next to the MTL" + fallback);
+        continue;
+      }
+      std::error_code ec;
+      const fs::path real = fs::canonical(mtl_dir / file, ec);
+      if (ec) {
+        warnings_.add(where + (mtl_dir / file).string() + ": " + ec.message() + fallback);
+        continue;
+      }
+      if (std::mismatch(real_dir.begin(), real_dir.end(), real.begin(), real.end()).first != real_dir.end()) {
+        warnings_.add(where + "resolves to " + real.string() + ", outside the model's folder; not read" + fallback);
+        continue;
+      }
+      if (!fs::is_regular_file(real, ec)) {
+        warnings_.add(where + real.string() + ": not a regular file" + fallback);
+        continue;
+      }
+      warnings_.add(where + "texture maps are not rendered yet" + fallback);
+    }
   }
 
   std::string obj_path_;

@@ -233,7 +233,8 @@ TEST(CorpusTable, EveryCorpusFileIsUsed) {
     const bool used = table.find("{c}/" + rel) != std::string::npos || table.find("\"" + rel + "\"") != std::string::npos ||
                       (rel.rfind("mtl/", 0) == 0 &&
                        table.find("{c}/" + fs::path(rel).parent_path().string() + "/model.obj") != std::string::npos) ||
-                      (rel == "mtl/outside.mtl" && table.find("../outside.mtl") != std::string::npos);
+                      (rel == "mtl/outside.mtl" && table.find("../outside.mtl") != std::string::npos) ||
+                      (rel == "mtl/outside.png" && table.find("../outside.png") != std::string::npos);
     EXPECT_TRUE(used) << rel << " is in no case of cases.json";
   }
 }
@@ -311,10 +312,19 @@ TEST(Threads, HugeThreadCountIsAUsageErrorInEveryCommand) {
 // ---------------------------------------------------------------------------
 // The real models, through the CLI, in every mode.
 
-// The warnings the real models are known to produce (docs/robustness.md).
-const char* const kExpectedWarnings[][2] = {
-    {"sportsCar.obj", "sportsCar.mtl:336: material 'Winker_Mat': Ka '0.0000c' is not a number"},
-    {"spider.obj", "spider.obj:1560: normal (vn) has zero length"},
+// The warnings the real models are known to produce (docs/robustness.md):
+// each (file, fragment, how many lines have it). The shared models' texture
+// files are absent on purpose, so their map_Kd lines dangle.
+struct ExpectedWarning {
+  const char* file;
+  const char* fragment;
+  std::size_t lines;
+};
+const ExpectedWarning kExpectedWarnings[] = {
+    {"sportsCar.obj", "sportsCar.mtl:336: material 'Winker_Mat': Ka '0.0000c' is not a number", 1},
+    {"spider.obj", "spider.obj:1560: normal (vn) has zero length", 1},
+    {"spider.obj", ": No such file or directory; using Kd", 5},
+    {"teapot.obj", "material 'default': map_Kd 'default.png': ", 1},
 };
 
 // (model, mode) pairs, one test each (a big model under ASan takes ~20 s a mode).
@@ -347,18 +357,21 @@ TEST_P(RealModelCli, RendersWithOnlyExpectedWarnings) {
   const CliResult r =
       run_cli({"render", model, "--mode", mode, "--size", "96x72", "-o", color, "--depth", depth, "--coverage", cov}, 100.0);
   ASSERT_EQ(r.exit_code, 0) << r.describe();
-  std::string expected;
-  for (const auto& [file, warning] : kExpectedWarnings)
-    if (name == file) expected = warning;
-  std::size_t pos = 0, count = 0;
+  std::vector<const ExpectedWarning*> expected;
+  for (const ExpectedWarning& w : kExpectedWarnings)
+    if (name == w.file) expected.push_back(&w);
+  std::vector<std::size_t> seen(expected.size(), 0);
+  std::size_t pos = 0;
   while ((pos = r.output.find("shadelab: warning:", pos)) != std::string::npos) {
     const std::string line = r.output.substr(pos, r.output.find('\n', pos) - pos);
-    EXPECT_TRUE(!expected.empty() && line.find(expected) != std::string::npos) << "unexpected: " << line;
-    ++count, ++pos;
+    bool known = false;
+    for (std::size_t k = 0; k < expected.size() && !known; ++k)
+      if (line.find(expected[k]->fragment) != std::string::npos) ++seen[k], known = true;
+    EXPECT_TRUE(known) << "unexpected: " << line;
+    ++pos;
   }
-  if (!expected.empty()) {
-    EXPECT_EQ(count, 1u) << "the documented warning is gone or repeated: " << expected;
-  }
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_EQ(seen[k], expected[k]->lines) << "the documented warning is gone or repeated: " << expected[k]->fragment;
   for (const char* marker : {"runtime error:", "AddressSanitizer", "LeakSanitizer"})
     EXPECT_EQ(r.output.find(marker), std::string::npos) << marker;
   check_output_file(color);

@@ -117,6 +117,9 @@ budget_case "sphere_area" "sphere, area key light" --shape sphere:0,0,0,1 --targ
   --light area:3,4,5:1.5,0,-0.9:0,1.5,0:1,1,1 --light dir:-1,-0.2,0.3:0.2,0.2,0.4 --reference-samples 12
 $S budget --shape sphere:0,0,0,1 --target-rmse 0.002 --region common --threads "$BENCH_THREADS" -q --chart "$OUT/budget_sphere.svg" \
   > "$BUDGET_OUT/sphere_chart.txt"
+# docs/models.md: every shared model rendered with no flags (skips itself
+# when ../shared/models is absent).
+SHADELAB="$S" sh docs/make-model-gallery.sh
 
 # Optional: real models, only where ../shared/models exists (public-domain Spot).
 SHARED=../shared/models

@@ -44,6 +44,7 @@ add_library(shadelab_core
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp
   core/cpu_dispatch.cpp
   core/mesh.cpp
+  core/texture.cpp
   core/suggest.cpp
   core/strict_parse.cpp
   analytic/ray_shapes.cpp
@@ -62,6 +63,8 @@ add_library(shadelab_core
   pipeline/build_info.cpp
   core/camera.cpp
   io/obj_loader.cpp
+  io/mtl_policy.cpp
+  io/texture_file.cpp
   io/image_io.cpp
   io/scene_file.cpp
   gen/generators.cpp

@@ -14,6 +14,7 @@
 #include "shadelab/light.h"
 #include "shadelab/limits.h"
 #include "shadelab/material.h"
+#include "shadelab/obj_loader.h"
 #include "shadelab/render.h"
 #include "shadelab/scene.h"
 
@@ -22,6 +23,7 @@ namespace shadelab {
 struct SceneSpec {
   std::optional<std::string> model;  // OBJ path (relative paths: relative to the scene file)
   std::optional<float> crease_angle_deg;  // split computed normals above this angle (OBJ without normals)
+  std::optional<MtlMapping> mtl;          // how MTL values map to k_a, k_d, k_s, m (default: policy)
   // camera
   std::optional<glm::vec3> eye, target, up;
   std::optional<float> fov_y_deg, near, far;
@@ -37,6 +39,7 @@ struct SceneSpec {
   std::optional<std::string> lighting;
   std::optional<Terms> terms;
   std::optional<bool> cull_back_faces;
+  std::optional<TwoSided> two_sided;    // default: automatic
 };
 
 // Parses a scene file. Unknown keys are errors with a suggestion; numbers are
@@ -46,6 +49,9 @@ SceneSpec parse_scene_json_text(const std::string& text, const std::string& path
 
 // `over` wins wherever it says something.
 void merge_spec(SceneSpec& base, const SceneSpec& over);
+
+// "policy" | "raw"; false for anything else.
+bool parse_mtl_mapping(const std::string& name, MtlMapping& out);
 
 // Parsers for the CLI's compact forms; they throw UsageError with the reason.
 glm::vec3 parse_vec3(const std::string& text, const std::string& what);  // "X,Y,Z"
@@ -58,6 +64,12 @@ Mesh default_model();
 std::vector<Light> default_lights(const Camera& camera, const Bounds& bounds);
 // A camera that frames `bounds` with the given field of view and aspect ratio.
 Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect);
+// The default view of a model: looking along -kFramingView (from the front
+// right, above), with the target and distance chosen so the projected
+// vertices fill kFramingFill of the frame's width or height, centered.
+inline constexpr float kFramingFill = 0.9f;
+inline const glm::vec3 kFramingView{0.6f, 0.45f, 1.0f};
+Camera frame_mesh(const Mesh& mesh, const glm::mat4& model, float fov_y_deg, float aspect);
 
 // An analytic shape has no mesh to frame: give the camera, its clipping
 // planes and the default lights the shape's bounds instead, wherever `spec`

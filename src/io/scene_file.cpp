@@ -449,7 +449,7 @@ void read_image(const Reader& r, const Node& n, SceneSpec& s) {
 }
 
 void read_shading(const Reader& r, const Node& n, SceneSpec& s) {
-  r.keys(n, {"mode", "lighting", "terms", "cull_back_faces"});
+  r.keys(n, {"mode", "lighting", "terms", "cull_back_faces", "two_sided"});
   if (auto v = r.get(n, "mode")) {
     const std::string name = r.string(*v);
     Shading mode;
@@ -475,6 +475,12 @@ void read_shading(const Reader& r, const Node& n, SceneSpec& s) {
     s.terms = t;
   }
   if (auto v = r.get(n, "cull_back_faces")) s.cull_back_faces = r.boolean(*v);
+  if (auto v = r.get(n, "two_sided")) {
+    const std::string name = r.string(*v);
+    TwoSided t;
+    if (!parse_two_sided(name, t)) r.fail(*v, "'" + name + "' is not a two-sided mode (on, off, auto)");
+    s.two_sided = t;
+  }
 }
 
 void read_material(const Reader& r, const Node& n, MaterialOverride& m) {
@@ -581,7 +587,7 @@ glm::mat4 read_transform(const Reader& r, const Node& n) {
 
 SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file) {
   SceneSpec s;
-  r.keys(root, {"comment", "model", "crease_angle", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
+  r.keys(root, {"comment", "model", "crease_angle", "mtl", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
   if (auto v = r.get(root, "comment")) r.string(*v);
   if (auto v = r.get(root, "model")) {
     const std::string model = r.string(*v);
@@ -593,6 +599,12 @@ SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file)
   if (auto v = r.get(root, "crease_angle")) {
     s.crease_angle_deg = r.number(*v);
     if (!(*s.crease_angle_deg >= 0.0f && *s.crease_angle_deg <= 180.0f)) r.fail(*v, "must be in [0, 180] degrees");
+  }
+  if (auto v = r.get(root, "mtl")) {
+    const std::string name = r.string(*v);
+    MtlMapping mapping;
+    if (!parse_mtl_mapping(name, mapping)) r.fail(*v, "'" + name + "' is not an MTL mapping (policy, raw)");
+    s.mtl = mapping;
   }
   if (auto v = r.get(root, "camera")) read_camera(r, *v, s);
   if (auto v = r.get(root, "image")) read_image(r, *v, s);
@@ -703,6 +715,26 @@ Bounds transform_bounds(const Bounds& b, const glm::mat4& m) {
   return out;
 }
 
+// --mtl raw: once per kind, where the file's literal values (not ones the
+// user gave) make the equation blow out.
+void raw_mtl_warnings(const Mesh& mesh, const SceneSpec& spec, std::vector<std::string>& warnings) {
+  const glm::vec3 ia = spec.ambient.value_or(glm::vec3(1.0f));
+  const MaterialOverride& o = spec.material;
+  std::string white, flat_highlight;
+  for (const Material& m : mesh.materials) {
+    if (m.name == "default") continue;  // not from the file
+    const glm::vec3 a = m.ka * ia;
+    if (!o.has_ka && white.empty() && a.x >= 1.0f && a.y >= 1.0f && a.z >= 1.0f)
+      white = "material '" + m.name + "': Ka = " + vec(m.ka) + " with I_a = " + vec(ia) +
+              ": the ambient term alone is white (--mtl policy maps MTL values the way viewers show them)";
+    if (!o.has_shininess && !o.has_ks && flat_highlight.empty() && m.shininess < 1.0f && m.ks != glm::vec3(0.0f))
+      flat_highlight = "material '" + m.name + "': Ns = " + num(m.shininess) + " with Ks = " + vec(m.ks) +
+                       ": (h.n)^" + num(m.shininess) + " is about 1, so k_s is added at every lit point";
+  }
+  for (std::string* w : {&white, &flat_highlight})
+    if (!w->empty()) warnings.push_back(*w);
+}
+
 bool parallel(glm::vec3 a, glm::vec3 b) {
   const float la = glm::length(a), lb = glm::length(b);
   return !(glm::length(glm::cross(a, b)) > 1e-6f * la * lb);
@@ -790,7 +822,9 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   take(base.lighting, over.lighting);
   take(base.terms, over.terms);
   take(base.cull_back_faces, over.cull_back_faces);
+  take(base.two_sided, over.two_sided);
   take(base.crease_angle_deg, over.crease_angle_deg);
+  take(base.mtl, over.mtl);
   const MaterialOverride& m = over.material;
   if (m.has_ka) base.material.has_ka = true, base.material.ka = m.ka;
   if (m.has_kd) base.material.has_kd = true, base.material.kd = m.kd;
@@ -800,6 +834,12 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
 }
 
 glm::vec3 parse_vec3(const std::string& text, const std::string& what) { return parse_vec3_view(text, what); }
+
+bool parse_mtl_mapping(const std::string& name, MtlMapping& out) {
+  if (name == "policy") return out = MtlMapping::policy, true;
+  if (name == "raw") return out = MtlMapping::raw, true;
+  return false;
+}
 
 glm::ivec2 parse_size(const std::string& text) {
   const std::string what = "--size";
@@ -946,6 +986,57 @@ Camera frame_bounds(const Bounds& bounds, float fov_y_deg, float aspect) {
   return c;
 }
 
+Camera frame_mesh(const Mesh& mesh, const glm::mat4& model, float fov_y_deg, float aspect) {
+  const Bounds bounds = transform_bounds(mesh_bounds(mesh), model);
+  Camera c = frame_bounds(bounds, fov_y_deg, aspect);  // checks the inputs; the fallback
+  const Sphere sphere = bounding_sphere(bounds);
+  // The camera's frame: d toward the eye, r right, u up.
+  const glm::dvec3 d = glm::normalize(glm::dvec3(kFramingView));
+  const glm::dvec3 r = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), d));
+  const glm::dvec3 u = glm::cross(d, r);
+  const double tan_v = std::tan(glm::radians(static_cast<double>(fov_y_deg)) / 2.0) * kFramingFill;
+  const double tan_h = tan_v * aspect;
+  std::vector<glm::dvec3> world(mesh.positions.size());
+  for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::dvec3(model * glm::vec4(mesh.positions[i], 1.0f));
+  glm::dvec3 target(sphere.center);
+  double distance = 0.0;
+  // For a fixed target, the nearest eye on the view line that holds every
+  // vertex p inside the narrowed frustum is max_p (s_p + |x_p| / tan) (s: p's
+  // offset toward the eye, x: across). Then move the target to the center
+  // of the projected extent and fit again.
+  for (int pass = 0; pass < 4; ++pass) {
+    double far_s = -1e300;
+    distance = 0.0;
+    for (const glm::dvec3& p : world) {
+      const glm::dvec3 q = p - target;
+      const double s = glm::dot(q, d);
+      far_s = std::max(far_s, s);
+      distance = std::max(distance, std::max(s + std::abs(glm::dot(q, r)) / tan_h, s + std::abs(glm::dot(q, u)) / tan_v));
+    }
+    distance = std::max(distance, far_s + 0.05 * sphere.radius);  // nothing at the eye
+    if (pass == 3) break;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const glm::dvec3& p : world) {
+      const glm::dvec3 q = p - target;
+      const double depth = distance - glm::dot(q, d);
+      const double x = glm::dot(q, r) / depth, y = glm::dot(q, u) / depth;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    // Off center by under 1 % of the frame: keep the box center (a sphere's
+    // tessellation would otherwise move it by a hair).
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    if (std::abs(cx) < 0.01 * tan_h && std::abs(cy) < 0.01 * tan_v) break;
+    target += distance * (cx * r + cy * u);
+  }
+  if (!(std::isfinite(distance) && distance > 0.0)) return c;
+  c.target = glm::vec3(target);
+  c.eye = glm::vec3(target + distance * d);
+  c.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  near_far(glm::distance(c.eye, sphere.center), sphere.radius, c.near, c.far);
+  if (!std::isfinite(c.far)) throw UsageError("the model is too large to frame in float precision");
+  return c;
+}
+
 namespace {
 
 // The model comes from `given` when set (an in-memory mesh), else from
@@ -963,6 +1054,7 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
   if (spec.lighting) st.lighting = *spec.lighting;
   if (spec.terms) st.terms = *spec.terms;
   if (spec.cull_back_faces) st.cull_back_faces = *spec.cull_back_faces;
+  st.two_sided = spec.two_sided.value_or(TwoSided::automatic);
   for (int side : {st.width, st.height})
     if (side < 1 || side > limits.max_image_side)
       throw UsageError("the image size " + std::to_string(st.width) + "x" + std::to_string(st.height) +
@@ -982,9 +1074,11 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
     ObjLoadOptions options;
     options.limits = limits;
     if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
+    options.mtl = spec.mtl.value_or(MtlMapping::policy);
     ObjLoadResult loaded = load_obj(*spec.model, options);
     sc.mesh = std::move(loaded.mesh);
     out.warnings.insert(out.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+    if (options.mtl == MtlMapping::raw) raw_mtl_warnings(sc.mesh, spec, out.warnings);
   } else {
     sc.mesh = default_model();
   }
@@ -1026,7 +1120,7 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
     out.warnings.push_back("the model has no vertices; the image will show only the background");
     sphere.center = framed.target;
   } else {
-    framed = frame_bounds(bounds, fov, aspect);
+    framed = frame_mesh(sc.mesh, sc.model, fov, aspect);
     sphere = bounding_sphere(bounds);
   }
   Camera& cam = sc.camera;

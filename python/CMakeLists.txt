@@ -55,6 +55,8 @@ pybind11_add_module(shadelab_python NO_EXTRAS
 set_target_properties(shadelab_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${SHADELAB_PYTHON_PACKAGE_DIR})
 target_link_libraries(shadelab_python PRIVATE shadelab::core shadelab_flags)
+# Like the CLI, a front end: it may read the build facts of src/pipeline/build_info.h.
+target_include_directories(shadelab_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 configure_file(shadelab/__init__.py ${SHADELAB_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
 # Install where Debian's python3 looks: /usr/lib/python3/dist-packages for the

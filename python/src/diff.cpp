@@ -177,7 +177,12 @@ void bind_diff(py::module_& m) {
         j["over_threshold"] = d.over_threshold;
         j["over_threshold_fraction"] = d.over_threshold_fraction;
         j["nonfinite_pixels"] = d.nonfinite_pixels;
-        j["pass"] = diff_passes(d, gates);
+        // As `diff --json`: without a gate there is no verdict (None).
+        const bool gated = gates.fail_above || gates.fail_percent || gates.max_mismatch;
+        if (gated)
+          j["pass"] = diff_passes(d, gates);
+        else
+          j["pass"] = py::none();
         return j;
       },
       py::arg("a"), py::arg("b"), py::kw_only(), py::arg("mask_a") = py::none(), py::arg("mask_b") = py::none(),

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "pipeline/build_info.h"
 #include "shadelab/analytic.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
@@ -65,6 +66,7 @@ py::dict stats_dict(const ResolvedScene& rs, const RenderStats& st) {
   d["ms_shade"] = st.ms_shade;
   d["pixels_shaded"] = st.pixels_shaded;
   d["fragments"] = st.fragments;
+  d["isa"] = build_info::isa_summary();  // the kernel variant that ran (SHADELAB_ISA)
   return d;
 }
 

@@ -62,7 +62,8 @@ def test_frames_and_arrays_equal_pfm_files(cli, pair, tmp_path):
 def test_identical_images_have_infinite_psnr():
     f = shadelab.render(image=SMALL)
     r = shadelab.diff(f, f)
-    assert r["rmse"] == 0 and math.isinf(r["psnr_db"]) and r["pass"]
+    assert r["rmse"] == 0 and math.isinf(r["psnr_db"]) and r["pass"] is None  # no gate, no verdict
+    assert shadelab.diff(f, f, fail=0)["pass"] is True
     u8 = np.rint(f.color * 255).astype(np.uint8)
     assert shadelab.diff(u8, u8)["compared_pixels"] == SMALL["width"] * SMALL["height"]
 

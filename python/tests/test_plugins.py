@@ -44,7 +44,7 @@ def test_minnaert_loads_lists_its_parameter_and_renders():
     scene = {"image": {"width": 48, "height": 36}, "shading": {"lighting": "minnaert"},
              "material": {"params": {"k": 1.8}}}
     a = shadelab.render(scene)
-    b = shadelab.render(scene, shading={"lighting": "blinn-phong"})
+    b = shadelab.render(scene, shading={"lighting": "blinn-phong"}, material=None)
     assert a.color.shape == (36, 48, 3)
     assert np.isfinite(a.color).all()
     assert not np.array_equal(a.color, b.color), "Minnaert darkening should change the image"

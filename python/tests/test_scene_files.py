@@ -21,11 +21,13 @@ def scene_files():
 
 
 def doc_scenes():
-    """Every ```json block of docs/*.md that is a scene (an object)."""
+    """Every ```json block of docs/*.md that is a scene (an object), i.e. all but
+    those the docs mark `<!-- not a scene -->` on the line before (an API's answer)."""
     out = []
     for md in sorted((SOURCE_DIR / "docs").glob("*.md")):
-        for i, block in enumerate(re.findall(r"```json\n(.*?)```", md.read_text(), re.S)):
-            out.append(pytest.param(block, id=f"{md.name}#{i}"))
+        for i, (mark, block) in enumerate(re.findall(r"(<!-- not a scene -->\n)?```json\n(.*?)```", md.read_text(), re.S)):
+            if not mark:
+                out.append(pytest.param(block, id=f"{md.name}#{i}"))
     return out
 
 

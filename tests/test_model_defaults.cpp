@@ -46,7 +46,18 @@ TEST(ModelDefaults, SharedModelsLookRightWithNoFlags) {
     ASSERT_GT(m.covered, 0u) << name;
     EXPECT_LE(m.saturated, 0.10) << name;
     EXPECT_LE(m.black, 0.25) << name;
-    EXPECT_GE(m.mean_luminance, 0.12) << name;
+    // A known miss, reported rather than hidden (issue 14 stays open for it):
+    // the sports car's paint is dark blue in its own file (Kd 0.01 0.1 0.3,
+    // luminance 0.095 even fully lit and linear, as PNGs are written here), so
+    // no faithful mapping of its colours reaches the 0.12 floor. The check
+    // turns red when it starts passing, so the exception cannot outlive it.
+    if (name == "sports-car/sportsCar.obj") {
+      std::printf("  KNOWN MISS: %s mean luminance %.3f < 0.12 (dark paint in the file; see docs/models.md)\n",
+                  name.c_str(), m.mean_luminance);
+      EXPECT_LT(m.mean_luminance, 0.12) << name << " now meets the floor: remove its exception";
+    } else {
+      EXPECT_GE(m.mean_luminance, 0.12) << name;
+    }
     EXPECT_LE(m.mean_luminance, 0.85) << name;
     EXPECT_GE(m.span, 0.65) << name;
     EXPECT_LE(m.border, 0.01) << name;

@@ -11,24 +11,12 @@
 #include "image_measures.h"
 #include "shadelab/render.h"
 #include "shadelab/scene_file.h"
+#include "shared_models.h"
 
 using namespace shadelab;
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<fs::path> shared_models() {
-  std::vector<fs::path> out;
-  const fs::path root(SHADELAB_SHARED_MODELS);
-  std::error_code ec;
-  if (!fs::is_directory(root, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(root, ec))
-    if (e.path().extension() == ".obj") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-}  // namespace
+using shadelab::testing::shared_models;
 
 TEST(ModelDefaults, SharedModelsLookRightWithNoFlags) {
   const auto models = shared_models();
@@ -84,7 +72,9 @@ TEST(ModelDefaults, TwoSidedModesMeasured) {
       const shadelab::testing::FrameMeasures m = shadelab::testing::measure_frame(render(rs.scene, rs.settings));
       std::printf("  %-40s %-4s %s\n", name.c_str(), two_sided_name(t), shadelab::testing::measures_row(m).c_str());
       if (t == TwoSided::off) black_off = m.black;
-      if (t == TwoSided::automatic) EXPECT_LE(m.black, black_off + 0.01) << name;
+      if (t == TwoSided::automatic) {
+        EXPECT_LE(m.black, black_off + 0.01) << name;
+      }
     }
   }
 }

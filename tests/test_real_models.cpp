@@ -9,24 +9,12 @@
 #include "shadelab/obj_loader.h"
 #include "shadelab/render.h"
 #include "shadelab/scene_file.h"
+#include "shared_models.h"
 
 using namespace shadelab;
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<fs::path> shared_models() {
-  std::vector<fs::path> out;
-  const fs::path root(SHADELAB_SHARED_MODELS);
-  std::error_code ec;
-  if (!fs::is_directory(root, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(root, ec))
-    if (e.path().extension() == ".obj") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-}  // namespace
+using shadelab::testing::shared_models;
 
 TEST(RealModels, RenderInEveryModeWithoutNaN) {
   const auto models = shared_models();

@@ -92,6 +92,31 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 
+// What both lane loops write where a lane passes the depth test: the depth,
+// the piece id and the barycentric numerators (E_k / w_k, or E_k for affine
+// interpolation); elsewhere the tile keeps what it had.
+template <int L, bool Persp>
+struct LaneStore {
+  using F = typename Lanes<L>::F;
+  using I = typename Lanes<L>::I;
+  float* depth;
+  std::uint32_t* vis;
+  float *w0, *w1, *w2;
+  I id;
+  float q0, q1, q2;
+  LaneStore(TileBuffers& tile, const TriSetup& t, std::uint32_t piece)
+      : depth(tile.depth.data()), vis(tile.vis.data()), w0(tile.w0.data()), w1(tile.w1.data()), w2(tile.w2.data()),
+        id(I{} + static_cast<std::int32_t>(piece)), q0(t.q[0]), q1(t.q[1]), q2(t.q[2]) {}
+  [[gnu::always_inline]] void store(std::size_t i, const I& pass, const F& z, const F& old, const F& f0, const F& f1,
+                                    const F& f2) const {
+    store_lanes(depth + i, pass ? z : old);
+    store_lanes(vis + i, pass ? id : load_lanes<I>(vis + i));
+    store_lanes(w0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(w0 + i));
+    store_lanes(w1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(w1 + i));
+    store_lanes(w2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(w2 + i));
+  }
+};
+
 // Adds each lane's count of depth-test passes to `lane_passes` and of
 // covered centers tested to `lane_tested` (summed by the caller every few
 // thousand pieces, not per piece).
@@ -120,16 +145,11 @@ template <int L, bool Persp, bool SkipHidden = false>
   const std::uint32_t gx0 = static_cast<std::uint32_t>(L) * sx[0], gx1 = static_cast<std::uint32_t>(L) * sx[1],
                       gx2 = static_cast<std::uint32_t>(L) * sx[2];
   const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
-  const float q0 = t.q[0], q1 = t.q[1], q2 = t.q[2];
   const std::uint32_t b0 = bias[0], b1 = bias[1], b2 = bias[2];
   const int span = s.px1 - s.px0;
-  float* depth = tile.depth.data();
-  std::uint32_t* vis = tile.vis.data();
-  float* W0 = tile.w0.data();
-  float* W1 = tile.w1.data();
-  float* W2 = tile.w2.data();
+  const float* depth = tile.depth.data();
+  const LaneStore<L, Persp> out(tile, t, id);
   U passes = lane_passes, tested = lane_tested;
-  const I idv = I{} + static_cast<std::int32_t>(id);
   const std::size_t pitch = static_cast<std::size_t>(tile.w);
   std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
   std::uint32_t r0 = row[0], r1 = row[1], r2 = row[2];
@@ -151,11 +171,7 @@ template <int L, bool Persp, bool SkipHidden = false>
       tested -= (U)covered;
       g0 += gx0, g1 += gx1, g2 += gx2;
       if (SkipHidden && !any_lane(pass)) continue;  // hidden or outside: nothing to store
-      store_lanes(depth + i, pass ? z : old);
-      store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
-      store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
-      store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
-      store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
+      out.store(i, pass, z, old, f0, f1, f2);
       passes -= (U)pass;  // pass lanes are -1
     }
   }
@@ -288,17 +304,12 @@ template <int L, bool Persp, bool SkipHidden>
   const D lx0 = lane * step_x[0], lx1 = lane * step_x[1], lx2 = lane * step_x[2];
   const double gx0 = L * step_x[0], gx1 = L * step_x[1], gx2 = L * step_x[2];
   const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
-  const float q0 = t.q[0], q1 = t.q[1], q2 = t.q[2];
   const double b0 = bias[0], b1 = bias[1], b2 = bias[2];
   const I lane_index = Lanes<L>::index;
   const int span = s.px1 - s.px0;
-  float* depth = tile.depth.data();
-  std::uint32_t* vis = tile.vis.data();
-  float* W0 = tile.w0.data();
-  float* W1 = tile.w1.data();
-  float* W2 = tile.w2.data();
+  const float* depth = tile.depth.data();
+  const LaneStore<L, Persp> out(tile, t, id);
   U passes = lane_passes, tested = lane_tested;
-  const I idv = I{} + static_cast<std::int32_t>(id);
   const std::size_t pitch = static_cast<std::size_t>(tile.w);
   std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
   double r0 = row[0], r1 = row[1], r2 = row[2];
@@ -317,11 +328,7 @@ template <int L, bool Persp, bool SkipHidden>
       const I pass = covered & (z < old);
       tested -= (U)covered;
       if (SkipHidden && !any_lane(pass)) continue;
-      store_lanes(depth + i, pass ? z : old);
-      store_lanes(vis + i, pass ? idv : load_lanes<I>(vis + i));
-      store_lanes(W0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(W0 + i));
-      store_lanes(W1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(W1 + i));
-      store_lanes(W2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(W2 + i));
+      out.store(i, pass, z, old, f0, f1, f2);
       passes -= (U)pass;
     }
   }

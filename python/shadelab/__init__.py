@@ -79,8 +79,8 @@ def render_exact(scene=None, shape="sphere:0,0,0,1", *, threads=0, **overrides):
     shape: the CLI's text, "sphere:CX,CY,CZ,R", "plane:CX,CY,CZ,SIZE" or
     "torus:CX,CY,CZ,R,r". The scene must not name a model. The camera, planes
     and lights frame the shape wherever the scene says nothing. The frame's
-    stats are None (the rasterizer does not run). threads is checked as for
-    render; like the CLI's --shape path, the ray caster uses OpenMP's default.
+    stats are None (the rasterizer does not run). threads as for render (the
+    ray caster's thread count, 0 = all cores).
     """
     path, text, label = _source(scene, overrides)
     return _core._render_exact(path, text, label, shape, threads)

@@ -1,5 +1,7 @@
 // Ray casts an analytic shape through every pixel center: the exact
 // reference the mesh renders are measured against.
+#include <omp.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -87,7 +89,12 @@ void render_analytic(const AnalyticShape& shape, const Scene& scene, const Rende
   prepare_lights(scene.lights, env.lights);
 
   const int W = settings.width, H = settings.height;
-#pragma omp parallel for schedule(dynamic, 4)
+  // RenderSettings::threads, as the rasterizer (0 = all cores); the host's
+  // OpenMP setting is left alone.
+  if (settings.threads < 0 || settings.threads > kMaxThreads)
+    throw std::invalid_argument("threads must be in [0, " + std::to_string(kMaxThreads) + "] (0 = all)");
+  const int threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
   for (int y = 0; y < H; ++y) {
     ShadeBatch batch;
     std::size_t pixel[kShadeBatch];

@@ -78,8 +78,9 @@ struct Renderer::Impl {
 const Frame& Renderer::Impl::render(const Scene& scene) {
   const auto t_start = Clock::now();
   validate(settings, scene);
+  // Every parallel region names its thread count: the host program's OpenMP
+  // setting (omp_set_num_threads) is neither read nor changed.
   const int threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
-  omp_set_num_threads(threads);
   stats = RenderStats{};
   stats.threads = threads;
   const Mesh& mesh = scene.mesh;
@@ -99,7 +100,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const bool two_sided = settings.two_sided != TwoSided::off;
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       settings.shading, &env, &materials, model->shade, two_sided};
+                       settings.shading, &env, &materials, model->shade, two_sided, threads};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
@@ -117,7 +118,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
                  flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
                  settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f};
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
     setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[static_cast<std::size_t>(c)]);
@@ -136,7 +137,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
   std::atomic<std::uint64_t> tested{0};  // work done so far, against settings.max_fragments
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : fragments, visible, raster_ms, shade_ms)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : fragments, visible, raster_ms, shade_ms)
   for (int t = 0; t < grid.count(); ++t) {
     TileBuffers& tile = tiles[static_cast<std::size_t>(omp_get_thread_num())];
     const int tx = t % grid.tiles_x, ty = t / grid.tiles_x;

@@ -197,7 +197,7 @@ void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   // Dynamic: on a shared machine a thread that is not running does not hold
   // back half of the blocks (every vertex is independent, so the result is
   // the same for any schedule).
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(in.threads)
   for (std::int64_t block = 0; block < (count + kBlock - 1) / kBlock; ++block) {
     const std::size_t begin = static_cast<std::size_t>(block * kBlock);
     const std::size_t end = std::min(n, begin + static_cast<std::size_t>(kBlock));

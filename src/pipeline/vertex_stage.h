@@ -54,6 +54,7 @@ struct VertexStageInput {
   const std::vector<ShadeMaterial>* materials;  // gouraud only
   ShadeFn shade;                              // gouraud only
   bool two_sided = false;                     // gouraud: also the color lit with -n (see TwoSided)
+  int threads = 1;                            // OpenMP threads for the stage (the renderer's count)
 };
 
 // Floats per vertex in VertexBuffers::varyings for each mode (see above).

@@ -61,26 +61,6 @@ std::vector<std::string> split_shapes(const std::string& s) {
   return out;
 }
 
-// The exact command line, for the JSON (reproducible from one command).
-std::string command_line() {
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::string cmd;
-  std::size_t start = 0;
-  bool first = true;
-  while (start < raw.size()) {
-    std::size_t end = raw.find('\0', start);
-    if (end == std::string::npos) end = raw.size();
-    std::string arg = raw.substr(start, end - start);
-    if (first) arg = "shadelab";
-    const bool plain = !arg.empty() && arg.find_first_of(" \t\"'\\$`*?;&|<>()") == std::string::npos;
-    cmd += (first ? "" : " ") + (plain ? arg : "'" + arg + "'");
-    first = false;
-    start = end + 1;
-  }
-  return cmd.empty() ? "shadelab bench" : cmd;
-}
-
 int run(const Args& a) {
   if (a.out.empty()) throw UsageError("bench: --out DIR is required");
   if (a.quick && !a.preset.empty() && a.preset != "quick")
@@ -167,7 +147,7 @@ int run(const Args& a) {
     else std::cerr << s << "\n";
   };
   const std::vector<BenchRow> rows = run_bench(c, progress);
-  const std::string cmd = command_line();
+  const std::string cmd = command_line("shadelab bench");
   const std::vector<std::string> files = write_bench_outputs(a.out, c, rows, machine, a.target_rmse, cmd);
 
   if (!a.chart.empty()) {
@@ -232,7 +212,7 @@ int run_merge(const MergeArgs& a) {
   std::set<std::string> machines;
   for (const BenchRow& r : m.rows) machines.insert(r.host + " (" + r.cpu + ")");
   const std::vector<std::string> files =
-      write_bench_outputs(a.out, m.config, m.rows, m.info.machines.front(), a.target_rmse, command_line(), &m.info);
+      write_bench_outputs(a.out, m.config, m.rows, m.info.machines.front(), a.target_rmse, command_line("shadelab bench merge"), &m.info);
   std::printf("merged %zu folders: %zu of %zu points, timed on %zu machine%s\n", a.dirs.size(), m.rows.size(),
               bench_point_count(m.config), machines.size(), machines.size() == 1 ? "" : "s");
   for (const std::string& name : machines) std::printf("  %s\n", name.c_str());

@@ -92,37 +92,47 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 
-// What both lane loops write where a lane passes the depth test: the depth,
-// the piece id and the barycentric numerators (E_k / w_k, or E_k for affine
-// interpolation); elsewhere the tile keeps what it had.
+// The depth test of one lane group, shared by both lane loops: LESS against
+// the tile's depth, then, where a lane passes, the depth, the piece id and
+// the barycentric numerators (E_k / w_k, or E_k for affine interpolation);
+// elsewhere the tile keeps what it had. Counts covered and passing lanes.
+// SkipHidden: a group where no lane passes stores nothing (a branch per
+// group: worth it in the blocks of large pieces, where whole groups are
+// hidden or outside; small pieces take the branch-free path).
 template <int L, bool Persp>
-struct LaneStore {
+struct LaneDepthTest {
   using F = typename Lanes<L>::F;
   using I = typename Lanes<L>::I;
+  using U = typename Lanes<L>::U;
   float* depth;
   std::uint32_t* vis;
   float *w0, *w1, *w2;
   I id;
   float q0, q1, q2;
-  LaneStore(TileBuffers& tile, const TriSetup& t, std::uint32_t piece)
+  LaneDepthTest(TileBuffers& tile, const TriSetup& t, std::uint32_t piece)
       : depth(tile.depth.data()), vis(tile.vis.data()), w0(tile.w0.data()), w1(tile.w1.data()), w2(tile.w2.data()),
         id(I{} + static_cast<std::int32_t>(piece)), q0(t.q[0]), q1(t.q[1]), q2(t.q[2]) {}
-  [[gnu::always_inline]] void store(std::size_t i, const I& pass, const F& z, const F& old, const F& f0, const F& f1,
-                                    const F& f2) const {
+  template <bool SkipHidden>
+  [[gnu::always_inline]] void run(std::size_t i, const I& covered, const F& z, const F& f0, const F& f1, const F& f2,
+                                  U& passes, U& tested) const {
+    const F old = load_lanes<F>(depth + i);
+    const I pass = covered & (z < old);
+    tested -= (U)covered;  // covered and passing lanes are -1
+    if (SkipHidden && !any_lane(pass)) return;
     store_lanes(depth + i, pass ? z : old);
     store_lanes(vis + i, pass ? id : load_lanes<I>(vis + i));
     store_lanes(w0 + i, pass ? (Persp ? f0 * q0 : f0) : load_lanes<F>(w0 + i));
     store_lanes(w1 + i, pass ? (Persp ? f1 * q1 : f1) : load_lanes<F>(w1 + i));
     store_lanes(w2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(w2 + i));
+    passes -= (U)pass;
   }
 };
+
 
 // Adds each lane's count of depth-test passes to `lane_passes` and of
 // covered centers tested to `lane_tested` (summed by the caller every few
 // thousand pieces, not per piece).
-// SkipHidden: lane groups where no lane passes store nothing (a branch per
-// group: worth it in the blocks of large pieces, where whole groups are
-// hidden or outside; small pieces take the branch-free path).
+// SkipHidden: see LaneDepthTest.
 template <int L, bool Persp, bool SkipHidden = false>
 [[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                  typename Lanes<L>::U& lane_passes,
@@ -147,8 +157,7 @@ template <int L, bool Persp, bool SkipHidden = false>
   const float z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
   const std::uint32_t b0 = bias[0], b1 = bias[1], b2 = bias[2];
   const int span = s.px1 - s.px0;
-  const float* depth = tile.depth.data();
-  const LaneStore<L, Persp> out(tile, t, id);
+  const LaneDepthTest<L, Persp> depth_test(tile, t, id);
   U passes = lane_passes, tested = lane_tested;
   const std::size_t pitch = static_cast<std::size_t>(tile.w);
   std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
@@ -156,7 +165,7 @@ template <int L, bool Persp, bool SkipHidden = false>
   const std::uint32_t sy0 = sy[0], sy1 = sy[1], sy2 = sy[2];
   for (int y = s.py0; y <= s.py1; ++y, base += pitch, r0 += sy0, r1 += sy1, r2 += sy2) {
     std::uint32_t g0 = r0, g1 = r1, g2 = r2;
-    for (int xs = 0; xs <= span; xs += L) {
+    for (int xs = 0; xs <= span; xs += L, g0 += gx0, g1 += gx1, g2 += gx2) {
       const std::size_t i = base + static_cast<std::size_t>(xs);
       const U e0 = g0 + lane0, e1 = g1 + lane1, e2 = g2 + lane2;
       // Depth and weights from the unbiased edge values.
@@ -164,15 +173,9 @@ template <int L, bool Persp, bool SkipHidden = false>
       const F f1 = __builtin_convertvector((I)(e1 - b1), F);
       const F f2 = __builtin_convertvector((I)(e2 - b2), F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
-      const F old = load_lanes<F>(depth + i);
       const U all = e0 | e1 | e2;
       const I covered = ((I)all >= 0) & (lane_index <= span - xs);
-      const I pass = covered & (z < old);
-      tested -= (U)covered;
-      g0 += gx0, g1 += gx1, g2 += gx2;
-      if (SkipHidden && !any_lane(pass)) continue;  // hidden or outside: nothing to store
-      out.store(i, pass, z, old, f0, f1, f2);
-      passes -= (U)pass;  // pass lanes are -1
+      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
     }
   }
   lane_passes = passes;
@@ -307,8 +310,7 @@ template <int L, bool Persp, bool SkipHidden>
   const double b0 = bias[0], b1 = bias[1], b2 = bias[2];
   const I lane_index = Lanes<L>::index;
   const int span = s.px1 - s.px0;
-  const float* depth = tile.depth.data();
-  const LaneStore<L, Persp> out(tile, t, id);
+  const LaneDepthTest<L, Persp> depth_test(tile, t, id);
   U passes = lane_passes, tested = lane_tested;
   const std::size_t pitch = static_cast<std::size_t>(tile.w);
   std::size_t base = static_cast<std::size_t>(s.py0 - tile.y0) * pitch + static_cast<std::size_t>(s.px0 - tile.x0);
@@ -323,13 +325,8 @@ template <int L, bool Persp, bool SkipHidden>
       const F f1 = __builtin_convertvector(e1 - b1, F);
       const F f2 = __builtin_convertvector(e2 - b2, F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
-      const F old = load_lanes<F>(depth + i);
       const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
-      const I pass = covered & (z < old);
-      tested -= (U)covered;
-      if (SkipHidden && !any_lane(pass)) continue;
-      out.store(i, pass, z, old, f0, f1, f2);
-      passes -= (U)pass;
+      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
     }
   }
   lane_passes = passes;

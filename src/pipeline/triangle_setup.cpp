@@ -489,7 +489,7 @@ template <int L>
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
       const glm::uvec3 v = idx[j];
       bool emitted = false;
-      emitter.flip = two_sided && normals_oppose_winding(in, v);
+      emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
       if (kind[j] == 1) {
         if (fe.fast[j]) {
           emitted = fe.accept[j] != 0;

@@ -1,11 +1,14 @@
 // Surface reflectance: the lecture's material constants, per RGB channel.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 namespace shadelab {
+
+struct Texture;  // shadelab/texture.h
 
 // A parameter of the illumination model, by name (e.g. "roughness" = 0.3).
 // Strict ones (the CLI's --param, a scene's "params") must name a parameter
@@ -33,6 +36,10 @@ struct Material {
   float shininess = 32.0f;  // m: specular exponent (large m = small, sharp highlight)
   std::string name;         // from the MTL file, for messages
   std::vector<MaterialParam> params;  // the illumination model's own parameters
+  // Texture maps (MTL map_Kd, map_Ks, map_d), null = none. map_kd scales the
+  // ambient and diffuse parts (T * (k_a I_a + sum I_j k_d f_d)), map_ks the
+  // specular part, map_d is a cut-out (alpha < 0.5 discards the fragment).
+  std::shared_ptr<const Texture> map_kd, map_ks, map_d;
 };
 
 // Optional per-field overrides (from the CLI or a scene file) applied on top of

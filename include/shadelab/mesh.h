@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "shadelab/material.h"
@@ -13,6 +14,7 @@ namespace shadelab {
 struct Mesh {
   std::vector<glm::vec3> positions;     // object space
   std::vector<glm::vec3> normals;       // object space, unit length, one per position
+  std::vector<glm::vec2> uvs;           // texture coordinates (OBJ vt; v = 0 at the image's bottom row), one per position, or empty
   std::vector<std::uint32_t> vertex_material;  // index into `materials`, one per position (empty = all 0)
   std::vector<glm::uvec3> triangles;    // indices into positions/normals, any winding
   std::vector<Material> materials;      // at least one when rendered; empty = the default material

@@ -66,6 +66,9 @@ struct RenderSettings {
   // hierarchical depth test). Changes speed, never the image; off only to
   // check exactly that.
   bool hierarchical_depth = true;
+  // Materials' texture maps are applied where the mesh has texture
+  // coordinates; false (--no-textures) renders every material untextured.
+  bool textures = true;
 
   // Teaching switches: both default to the correct behaviour.
   bool perspective_correct = true;  // false = affine (screen-space) interpolation

@@ -17,8 +17,11 @@
 #include <glm/geometric.hpp>
 
 #include "shadelab/error.h"
+#include "shadelab/image_io.h"
 #include "shadelab/mesh.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/texture.h"
+#include "shadelab/texture_file.h"
 
 namespace {
 
@@ -378,7 +381,8 @@ TEST_F(ObjLoaderMtl, TextureMapsWarnAndFallBackToTheColors) {
                                                               "usemtl here\nf 1 2 3\nusemtl gone\nf 1 3 4\n"
                                                               "usemtl out\nf 2 5 6\nusemtl abs\nf 2 3 5\n"),
                                    raw_mtl());
-  EXPECT_TRUE(has_warning(r, "material 'here': map_Kd 'tex.png': texture maps are not rendered yet; using Kd")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "material 'here': map_Kd 'tex.png': cannot be used: ")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "tex.png: not a PNG or JPEG texture")) << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "material 'gone': map_Kd 'missing.png': ")) << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "missing.png: No such file or directory; using Kd")) << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "material 'gone': map_Ks 'spec.png': ")) << all_warnings(r);
@@ -386,6 +390,140 @@ TEST_F(ObjLoaderMtl, TextureMapsWarnAndFallBackToTheColors) {
   EXPECT_TRUE(has_warning(r, "map_Kd '/etc/passwd': absolute paths are not followed")) << all_warnings(r);
   ASSERT_GE(r.mesh.materials.size(), 3u);
   expect_vec_near(r.mesh.materials[0].kd, {1, 0, 0});  // the color, unchanged
+  for (const auto& m : r.mesh.materials) EXPECT_FALSE(m.map_kd || m.map_ks || m.map_d) << m.name;
+}
+
+// A w x h PNG whose texel (i, j) (j = 0 the bottom row) is (i/255, j/255, k/255).
+void write_texture_png(const std::string& path, int w, int h, int k = 0) {
+  std::vector<glm::vec3> rgb(static_cast<std::size_t>(w) * h);
+  for (int row = 0; row < h; ++row)
+    for (int i = 0; i < w; ++i)
+      rgb[static_cast<std::size_t>(row) * w + i] = glm::vec3(i, h - 1 - row, k) / 255.0f;
+  const std::vector<std::uint8_t> png = shadelab::encode_png(w, h, rgb);
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+}
+
+const char* kTexturedQuads =
+    "mtllib m.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+    "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.25\n"
+    "usemtl a\nf 1/1 2/2 3/3 4/4\nusemtl b\nf 2/5 5/2 6/3 3/3\n";
+
+TEST_F(ObjLoaderMtl, TextureMapsLoadIntoTheMaterialOncePerFile) {
+  dir.write("m.mtl", "newmtl a\nKd 1 0 0\nmap_Kd tex.png\nmap_d tex.png\nnewmtl b\nKd 0 1 0\nmap_Kd ./tex.png\nmap_Ks spec.png\n");
+  write_texture_png(dir.path("tex.png"), 4, 2);
+  write_texture_png(dir.path("spec.png"), 2, 2, 7);
+  const ObjLoadResult r = load_obj(dir.write("m.obj", kTexturedQuads), raw_mtl());
+  EXPECT_TRUE(r.warnings.empty()) << all_warnings(r);
+  ASSERT_EQ(r.mesh.materials.size(), 2u);
+  const auto& a = r.mesh.materials[0];
+  const auto& b = r.mesh.materials[1];
+  ASSERT_TRUE(a.map_kd && a.map_d && b.map_kd && b.map_ks);
+  EXPECT_FALSE(a.map_ks);
+  EXPECT_EQ(a.map_kd.get(), a.map_d.get());  // one file, one texture, shared
+  EXPECT_EQ(a.map_kd.get(), b.map_kd.get());
+  ASSERT_EQ(a.map_kd->levels[0].width, 4);
+  ASSERT_EQ(a.map_kd->levels[0].height, 2);
+  // Row 0 of the texture is the image's bottom row.
+  EXPECT_FLOAT_EQ(a.map_kd->levels[0].at(3, 1).x, 3.0f / 255.0f);
+  EXPECT_FLOAT_EQ(a.map_kd->levels[0].at(3, 1).y, 1.0f / 255.0f);
+  EXPECT_FLOAT_EQ(b.map_ks->levels[0].at(0, 0).z, 7.0f / 255.0f);
+  expect_vec_near(a.kd, {1, 0, 0});
+}
+
+TEST_F(ObjLoaderMtl, TexCoordsSplitVerticesByCorner) {
+  dir.write("m.mtl", "newmtl a\nnewmtl b\n");
+  const ObjLoadResult r = load_obj(dir.write("m.obj", kTexturedQuads));
+  ASSERT_EQ(r.mesh.uvs.size(), r.mesh.positions.size());
+  // Position 2 appears with vt 2 and vt 5, position 3 with vt 3 (twice,
+  // across two materials: a split by material): 4 + 4 vertices.
+  EXPECT_EQ(r.mesh.vertex_count(), 8u);
+  std::set<std::pair<float, float>> at_x1y0;
+  for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v) {
+    if (r.mesh.positions[v] == glm::vec3(1, 0, 0)) at_x1y0.insert({r.mesh.uvs[v].x, r.mesh.uvs[v].y});
+    if (r.mesh.positions[v] == glm::vec3(2, 1, 0)) EXPECT_EQ(r.mesh.uvs[v], glm::vec2(1, 1));
+  }
+  EXPECT_EQ(at_x1y0, (std::set<std::pair<float, float>>{{1.0f, 0.0f}, {0.5f, 0.25f}}));
+  // Every triangle corner carries the vt its face named.
+  for (const auto& t : r.mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (r.mesh.positions[t[k]] == glm::vec3(0, 1, 0)) EXPECT_EQ(r.mesh.uvs[t[k]], glm::vec2(0, 1));
+}
+
+TEST_F(ObjLoaderFixture, NoTexCoordsLeaveUvsEmptyAndSplitsUnchanged) {
+  const ObjLoadResult r = load_obj(dir.write("m.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_TRUE(r.mesh.uvs.empty());
+  EXPECT_EQ(r.mesh.vertex_count(), 4u);
+  const ObjLoadResult partial =
+      load_obj(dir.write("p.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0.5 0.5\nf 1/1 2/1 3/1\nf 1 3 4\n"));
+  ASSERT_EQ(partial.mesh.uvs.size(), partial.mesh.vertex_count());
+  EXPECT_EQ(partial.mesh.vertex_count(), 6u);  // 1 and 3 with and without a vt
+  EXPECT_TRUE(partial.warnings.empty()) << all_warnings(partial);  // no texture needs them
+  for (std::size_t v = 0; v < partial.mesh.vertex_count(); ++v)
+    if (partial.mesh.positions[v] == glm::vec3(0, 1, 0)) EXPECT_EQ(partial.mesh.uvs[v], glm::vec2(0, 0));
+}
+
+TEST_F(ObjLoaderMtl, TexturedCornersWithoutTexCoordsWarn) {
+  dir.write("m.mtl", "newmtl a\nmap_Kd tex.png\nnewmtl b\n");
+  write_texture_png(dir.path("tex.png"), 2, 2);
+  const ObjLoadResult r = load_obj(dir.write("m.obj", std::string("mtllib m.mtl\n") + kTwoQuads +
+                                                          "vt 0.5 0.5\nusemtl a\nf 1/1 2/1 3\nusemtl b\nf 1 3 4\n"));
+  EXPECT_EQ(r.warnings.size(), 1u) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "material 'a' has a texture map, but 1 of its face corners have no texture coordinate (vt); they use (0, 0)"))
+      << all_warnings(r);
+}
+
+TEST_F(ObjLoaderMtl, NoTexturesOptionReadsNoTextureFile) {
+  dir.write("m.mtl", "newmtl a\nmap_Kd garbage.png\nnewmtl b\nmap_Kd missing.png\n");
+  dir.write("garbage.png", "not a png");
+  ObjLoadOptions o;
+  o.textures = false;
+  const ObjLoadResult r = load_obj(dir.write("m.obj", kTexturedQuads), o);
+  EXPECT_TRUE(r.warnings.empty()) << all_warnings(r);  // neither file was looked at
+  for (const auto& m : r.mesh.materials) EXPECT_FALSE(m.map_kd) << m.name;
+  EXPECT_EQ(r.mesh.uvs.size(), r.mesh.vertex_count());  // the coordinates are still the mesh's
+  const ObjLoadResult on = load_obj(dir.path("m.obj"));
+  EXPECT_TRUE(has_warning(on, "material 'a': map_Kd 'garbage.png': cannot be used: ")) << all_warnings(on);
+  EXPECT_TRUE(has_warning(on, "garbage.png: not a PNG or JPEG texture")) << all_warnings(on);
+  EXPECT_TRUE(has_warning(on, "missing.png: No such file or directory; using Kd")) << all_warnings(on);
+}
+
+TEST_F(ObjLoaderMtl, TextureWithoutTexCoordsIsNotApplied) {
+  dir.write("m.mtl", "newmtl a\nKd 0.2 0.3 0.4\nmap_Kd tex.png\n");
+  write_texture_png(dir.path("tex.png"), 2, 2);
+  const ObjLoadResult r = load_obj(dir.write("m.obj", std::string("mtllib m.mtl\n") + kTwoQuads + "usemtl a\nf 1 2 3\n"));
+  EXPECT_TRUE(has_warning(r, "material 'a': map_Kd '")) << all_warnings(r);
+  EXPECT_TRUE(has_warning(r, "tex.png' is not applied: the model has no texture coordinates (vt lines); using Kd"))
+      << all_warnings(r);
+  ASSERT_EQ(r.mesh.materials.size(), 1u);
+  EXPECT_FALSE(r.mesh.materials[0].map_kd);
+}
+
+TEST_F(ObjLoaderMtl, TextureMemoryLimitCountsAllTexturesTogether) {
+  dir.write("m.mtl", "newmtl a\nmap_Kd one.png\nnewmtl b\nmap_Kd two.png\n");
+  write_texture_png(dir.path("one.png"), 256, 256);
+  write_texture_png(dir.path("two.png"), 256, 256);
+  ObjLoadOptions o;
+  // One 256x256 texture (about 1.4 MB with its mips) fits; two do not.
+  o.limits.max_memory_bytes = shadelab::texture_bytes(256, 256) * 3 / 2;
+  const ObjLoadResult r = load_obj(dir.write("m.obj", kTexturedQuads), o);
+  ASSERT_EQ(r.mesh.materials.size(), 2u);
+  EXPECT_TRUE(r.mesh.materials[0].map_kd);
+  EXPECT_FALSE(r.mesh.materials[1].map_kd);
+  EXPECT_TRUE(has_warning(r, "two.png: texture 256x256 needs about 1 MiB, with the model's other textures (1 MiB), over the limit of "))
+      << all_warnings(r);
+  o.limits.max_memory_bytes = shadelab::texture_bytes(256, 256) * 2;
+  const ObjLoadResult both = load_obj(dir.path("m.obj"), o);
+  EXPECT_TRUE(both.mesh.materials[1].map_kd) << all_warnings(both);
+}
+
+TEST_F(ObjLoaderFixture, TexCoordValuesAreChecked) {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 1 1 0\n";
+  expect_input_error(dir.write("nan.obj", head + "vt 0 0\nvt 0e999 0.5\nf 1/1 2/2 3/1\n"), 5,
+                     "texture coordinate (vt) (nan, 0.5) is not finite");
+  expect_input_error(dir.write("big.obj", head + "vt 1e30 0\nf 1/1 2/1 3/1\n"), 4,
+                     "texture coordinate (vt) (1e+30, 0) has a coordinate beyond +-1e+15");
+  expect_input_error(dir.write("idx.obj", head + "vt 0 0\nf 1/1 2/99999999 3/1\n"), 5, "texture coordinate 99999999");
 }
 
 TEST_F(ObjLoaderMtl, MissingFieldsAndShortForms) {

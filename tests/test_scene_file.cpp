@@ -1,5 +1,6 @@
 // Scene files, the CLI's compact forms, framing and the resolved defaults.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <clocale>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "shadelab/scene_file.h"
 
 using namespace shadelab;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -612,4 +614,35 @@ TEST(SceneFile, DocumentedExampleParses) {
   const SceneSpec s = parse_scene_json_text(doc.substr(begin + 8, end - begin - 8), "/docs/example.json");
   EXPECT_EQ(s.lights->size(), 4u);
   EXPECT_TRUE(s.model_transform.has_value());
+}
+
+TEST(SceneFile, TexturesKeyTurnsTextureMapsOff) {
+  EXPECT_FALSE(parse_scene_json_text("{}", "s.json").textures.has_value());
+  const SceneSpec off = parse_scene_json_text(R"({"textures": false})", "s.json");
+  ASSERT_TRUE(off.textures.has_value());
+  EXPECT_FALSE(*off.textures);
+  EXPECT_TRUE(*parse_scene_json_text(R"({"textures": true})", "s.json").textures);
+  EXPECT_CONTAINS(error_of(R"({"textures": "no"})"), "textures");
+  EXPECT_CONTAINS(error_of(R"({"texture": false})"), "did you mean 'textures'?");
+  SceneSpec base = off;
+  merge_spec(base, SceneSpec{});
+  EXPECT_FALSE(*base.textures);  // an unset key does not win
+  // Settings and loader both follow it: a model whose texture cannot be read
+  // warns with textures on and says nothing with them off (the file is not opened).
+  const fs::path dir = fs::temp_directory_path() / ("shadelab_textures_key_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n";
+  std::ofstream(dir / "m.mtl") << "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd junk.png\n";
+  std::ofstream(dir / "junk.png") << "junk";
+  SceneSpec s;
+  s.model = (dir / "m.obj").string();
+  const ResolvedScene on = resolve_scene(s, RenderSettings{}, Limits{});
+  EXPECT_TRUE(on.settings.textures);
+  ASSERT_EQ(on.warnings.size(), 1u);
+  EXPECT_CONTAINS(on.warnings[0], "junk.png: not a PNG or JPEG texture");
+  s.textures = false;
+  const ResolvedScene r = resolve_scene(s, RenderSettings{}, Limits{});
+  EXPECT_FALSE(r.settings.textures);
+  EXPECT_TRUE(r.warnings.empty());
+  fs::remove_all(dir);
 }

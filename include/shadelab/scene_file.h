@@ -24,6 +24,7 @@ struct SceneSpec {
   std::optional<std::string> model;  // OBJ path (relative paths: relative to the scene file)
   std::optional<float> crease_angle_deg;  // split computed normals above this angle (OBJ without normals)
   std::optional<MtlMapping> mtl;          // how MTL values map to k_a, k_d, k_s, m (default: policy)
+  std::optional<bool> textures;           // MTL texture maps loaded and applied (default: true)
   // camera
   std::optional<glm::vec3> eye, target, up;
   std::optional<float> fov_y_deg, near, far;

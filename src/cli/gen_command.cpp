@@ -26,6 +26,8 @@ struct GenOptions {
   std::string output;
   std::string center = "0,0,0";
   bool no_normals = false;
+  bool uvs = false;  // --uvs: texture coordinates (vt)
+  int checker = 0;   // --checker N: uvs, an MTL and an N x N checker PNG
   float radius = 1.0f;
   int segments = 64, rings = 32;  // sphere
   int level = 4;                  // icosphere
@@ -56,19 +58,28 @@ void check_output_name(const std::string& path) {
   if (ext != ".obj") throw UsageError("-o " + path + ": gen writes Wavefront OBJ; the file name must end in .obj");
 }
 
-void write(const std::string& shape, const GenOptions& o, const Mesh& mesh, const std::string& params) {
+void write(const std::string& shape, const GenOptions& o, const Mesh& mesh, std::string params) {
   for (const glm::vec3& p : mesh.positions)
     for (int k = 0; k < 3; ++k)
       if (!(std::abs(p[k]) <= kMaxCoordinate))
         throw UsageError(shape + ": these parameters put vertices at " + fmt(p[k]) +
                          ", beyond the +-1e15 the OBJ loader accepts");
+  if (o.checker > 0) params += " --checker " + std::to_string(o.checker);
+  else if (o.uvs) params += " --uvs";
   // The header records how to make the file again.
   const std::string header = "shadelab gen " + shape + params + " --center " + o.center +
                              (o.no_normals ? " --no-normals" : "") + "\ncounter-clockwise faces seen from outside" +
                              (o.no_normals ? "; no normals (a loader computes smooth ones)" : "; exact unit normals");
-  write_obj(o.output, mesh, header, !o.no_normals);
+  std::string written = o.output;
+  if (o.checker > 0) {
+    const std::vector<std::string> files = write_checker_obj(o.output, mesh, header, !o.no_normals, o.checker);
+    written = files[0] + " + " + std::filesystem::path(files[1]).filename().string() + " + " +
+              std::filesystem::path(files[2]).filename().string();
+  } else {
+    write_obj(o.output, mesh, header, !o.no_normals);
+  }
   std::cerr << "shadelab: " << shape << ": " << mesh.triangle_count() << " triangles, " << mesh.vertex_count()
-            << " vertices -> " << o.output << "\n";
+            << " vertices -> " << written << "\n";
 }
 
 CLI::App* add_shape(CLI::App& gen, const std::string& name, const std::string& description, GenOptions& o) {
@@ -79,6 +90,15 @@ CLI::App* add_shape(CLI::App& gen, const std::string& name, const std::string& d
                 "Omit the vn lines, so the loader computes smooth (area-weighted) normals instead");
   sub->footer(kExitCodesHelp);
   return sub;
+}
+
+// --uvs and --checker, on the shapes that have texture coordinates.
+void add_texture_flags(CLI::App& sub, GenOptions& o) {
+  sub.add_flag("--uvs", o.uvs, "Write texture coordinates (vt): the surface's (u, v) in [0, 1]");
+  sub.add_option("--checker", o.checker,
+                 "Write texture coordinates, an MTL (STEM.mtl, map_Kd) and a checker texture of N x N squares "
+                 "(STEM_checker.png) beside the OBJ")
+      ->check(CLI::Range(1, 256));
 }
 
 }  // namespace
@@ -127,10 +147,11 @@ void add_gen_command(CLI::App& app, int& exit_code) {
   torus->add_option("--minor", o->minor, "Minor radius r (tube), < R")->capture_default_str();
   torus->add_option("--major-segments", o->major_segments, "Segments around +Y (>= 3)")->capture_default_str();
   torus->add_option("--minor-segments", o->minor_segments, "Segments around the tube (>= 3)")->capture_default_str();
+  add_texture_flags(*torus, *o);
   torus->callback(run("torus", [o](glm::vec3 c, std::string& p) {
     p = " --major " + fmt(o->major) + " --minor " + fmt(o->minor) + " --major-segments " +
         std::to_string(o->major_segments) + " --minor-segments " + std::to_string(o->minor_segments);
-    return make_torus(c, o->major, o->minor, o->major_segments, o->minor_segments);
+    return make_torus(c, o->major, o->minor, o->major_segments, o->minor_segments, o->uvs || o->checker > 0);
   }));
 
   CLI::App* cube = add_shape(*gen, "cube", "Axis-aligned cube, flat faces: 12 * subdiv^2 triangles", *o);
@@ -148,9 +169,11 @@ void add_gen_command(CLI::App& app, int& exit_code) {
                     "Quad split: forward joins (x0,z0)-(x1,z1), backward joins (x1,z0)-(x0,z1)")
       ->check(CLI::IsMember({"forward", "backward"}))
       ->capture_default_str();
+  add_texture_flags(*plane, *o);
   plane->callback(run("plane", [o](glm::vec3 c, std::string& p) {
     p = " --size " + fmt(o->size) + " --subdiv " + std::to_string(o->subdiv) + " --diagonal " + o->diagonal;
-    return make_plane(c, o->size, o->subdiv, o->diagonal == "backward" ? Diagonal::backward : Diagonal::forward);
+    return make_plane(c, o->size, o->subdiv, o->diagonal == "backward" ? Diagonal::backward : Diagonal::forward,
+                      o->uvs || o->checker > 0);
   }));
 
   // gen lod: one level of detail of an OBJ model (src/gen/lod.cpp).
@@ -173,7 +196,9 @@ void add_gen_command(CLI::App& app, int& exit_code) {
       std::error_code ec;
       if (std::filesystem::exists(o->output, ec) && std::filesystem::equivalent(o->output, o->model, ec))
         throw UsageError("output " + o->output + " is the input file " + o->model);
-      const ObjLoadResult in = load_obj(o->model);
+      ObjLoadOptions load_options;
+      load_options.textures = false;  // a level of detail is written without materials
+      const ObjLoadResult in = load_obj(o->model, load_options);
       for (const std::string& w : in.warnings) warn(w);
       const std::size_t n = in.mesh.triangle_count();
       const std::size_t budget = o->ratio > 0 ? std::max<std::size_t>(1, std::size_t(std::floor(double(n) * o->ratio)))

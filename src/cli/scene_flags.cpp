@@ -32,6 +32,8 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& f, const std::string& size_help)
   cmd.add_option("--light", f.lights, "a light (repeatable; default: a key and a fill light)");
   cmd.add_option("--background", f.background, "background color R,G,B (default 0,0,0)");
   cmd.add_flag("--cull", f.cull, "cull back faces (default off, as OpenGL)");
+  cmd.add_flag("--no-textures", f.no_textures,
+               "ignore MTL texture maps (map_Kd, map_Ks, map_d): the files are not read, materials use their colors");
 }
 
 const char* const kParamFlagHelp =
@@ -81,6 +83,7 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
     s.lighting = f.lighting;
   }
   if (f.cull) s.cull_back_faces = true;
+  if (f.no_textures) s.textures = false;
 }
 
 std::vector<Shading> parse_modes(const std::string& text, const std::string& flag) {

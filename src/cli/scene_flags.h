@@ -22,10 +22,12 @@ struct SceneFlags {
   std::vector<std::string> lights;
   std::vector<std::string> params;  // --param NAME=VALUE
   bool cull = false;
+  bool no_textures = false;  // --no-textures
 };
 
 // Registers --lighting --size --eye --target --up --fov --near --far --ia
-// --ka --kd --ks --shininess --param --light --background --cull on `cmd`.
+// --ka --kd --ks --shininess --param --light --background --cull
+// --no-textures on `cmd`.
 void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const std::string& size_help);
 
 // Sets the SceneSpec fields the given flags name (the others stay unset, so

@@ -11,7 +11,8 @@
 //      non-finite numbers unchanged. Line numbers for errors are recovered by
 //      re-scanning the buffer, only on the error path.
 //   4. fan-triangulate, compute or repair normals, and unify corners into mesh
-//      vertices that each carry one (position, normal, material).
+//      vertices that each carry one (position, normal, texture coordinate,
+//      material); MTL texture maps are loaded once per file.
 #include "shadelab/obj_loader.h"
 
 #include <fcntl.h>
@@ -36,6 +37,7 @@
 #include <streambuf>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include <glm/common.hpp>
@@ -44,6 +46,7 @@
 
 #include "io/mtl_policy.h"
 #include "shadelab/error.h"
+#include "shadelab/texture_file.h"
 
 namespace shadelab {
 
@@ -452,7 +455,7 @@ void check_budget(const std::string& path, const ObjScan& scan, std::uint64_t fi
 }
 
 // Error path only: the line of the n-th (0-based) element of a kind.
-enum class Element { position, normal, face };
+enum class Element { position, normal, texcoord, face };
 
 long find_element_line(const Buffer& b, Element kind, std::uint64_t n) {
   long found = 0;
@@ -463,6 +466,7 @@ long find_element_line(const Buffer& b, Element kind, std::uint64_t n) {
     switch (kind) {
       case Element::position: match = e - s >= 2 && s[0] == 'v' && is_blank(s[1]); break;
       case Element::normal: match = e - s >= 3 && s[0] == 'v' && s[1] == 'n' && is_blank(s[2]); break;
+      case Element::texcoord: match = e - s >= 3 && s[0] == 'v' && s[1] == 't' && is_blank(s[2]); break;
       case Element::face: match = is_face_line(s, e) && count_corners(s + 2, e) >= 3; break;
     }
     if (match && seen++ == n) {
@@ -667,9 +671,15 @@ Material convert_material(const tinyobj::material_t& tm, const MaterialScan& sca
 // every file of that name's line, each file once per OBJ.
 class SafeMtlReader : public tinyobj::MaterialReader {
  public:
-  SafeMtlReader(const std::string& obj_path, const Limits& limits, MtlMapping mapping, const ObjScan& scan,
-                Warnings& warnings, std::vector<Material>& materials)
-      : obj_path_(obj_path), limits_(limits), mapping_(mapping), scan_(scan), warnings_(warnings), materials_(materials) {
+  SafeMtlReader(const std::string& obj_path, const ObjLoadOptions& options, const ObjScan& scan, Warnings& warnings,
+                std::vector<Material>& materials)
+      : obj_path_(obj_path),
+        limits_(options.limits),
+        mapping_(options.mtl),
+        scan_(scan),
+        warnings_(warnings),
+        materials_(materials),
+        textures_wanted_(options.textures) {
     obj_dir_ = fs::path(obj_path).parent_path();
     if (obj_dir_.empty()) obj_dir_ = ".";
   }
@@ -768,7 +778,7 @@ class SafeMtlReader : public tinyobj::MaterialReader {
     }
     for (std::size_t i = 0; i < local.size(); ++i) {
       Material m = convert_material(local[i], scans[i], mtl_path, mapping_, warnings_);
-      check_texture_maps(local[i], m.name, full.parent_path(), real_dir, mtl_path);
+      if (textures_wanted_) load_texture_maps(local[i], m, full.parent_path(), real_dir, mtl_path);
       // tinyobj keeps blanks after "newmtl " ("newmtl  Lights" is named
       // " Lights"), while usemtl names are trimmed; register the trimmed name.
       // As in tinyobj, the first material of a name wins.
@@ -779,40 +789,68 @@ class SafeMtlReader : public tinyobj::MaterialReader {
     return true;
   }
 
-  // Texture maps are not rendered yet: each map_Kd / map_Ks / map_d says so
-  // once, and one that cannot be read (missing, outside the model's folder)
-  // says why; the material's colors are used either way.
-  void check_texture_maps(const tinyobj::material_t& tm, const std::string& material, const fs::path& mtl_dir,
-                          const fs::path& real_dir, const std::string& mtl_path) {
-    const std::pair<const char*, const std::string*> maps[] = {
-        {"map_Kd", &tm.diffuse_texname}, {"map_Ks", &tm.specular_texname}, {"map_d", &tm.alpha_texname}};
-    for (const auto& [key, name] : maps) {
-      if (name->empty()) continue;
-      const std::string where = at(mtl_path, 0) + "material '" + material + "': " + key + " '" + *name + "': ";
-      const std::string fallback = key == std::string("map_Kd") ? "; using Kd" : key == std::string("map_Ks") ? "; using Ks" : "; opaque";
-      std::string file = *name;
+  // Each map_Kd / map_Ks / map_d is resolved next to the MTL with the rules
+  // of mtllib (no absolute paths, nothing outside the model's folder, also
+  // through symlinks, regular files only) and loaded into the material; one
+  // that cannot be read is a warning naming the file, and the material keeps
+  // its colors (Kd, Ks, opaque). A file that several materials name is read
+  // once, and the memory limit counts all of a model's textures together.
+  void load_texture_maps(const tinyobj::material_t& tm, Material& material, const fs::path& mtl_dir,
+                         const fs::path& real_dir, const std::string& mtl_path) {
+    const struct {
+      const char* key;
+      const std::string* name;
+      std::shared_ptr<const Texture>* slot;
+      const char* fallback;
+    } maps[] = {{"map_Kd", &tm.diffuse_texname, &material.map_kd, "; using Kd"},
+                {"map_Ks", &tm.specular_texname, &material.map_ks, "; using Ks"},
+                {"map_d", &tm.alpha_texname, &material.map_d, "; opaque"}};
+    for (const auto& map : maps) {
+      if (map.name->empty()) continue;
+      const std::string where = at(mtl_path, 0) + "material '" + material.name + "': " + map.key + " '" + *map.name + "': ";
+      std::string file = *map.name;
       for (char& c : file) c = c == '\\' ? '/' : c;
       if (file[0] == '/' || (file.size() >= 2 && file[1] == ':')) {
-        warnings_.add(where + "absolute paths are not followed, only files next to the MTL" + fallback);
+        warnings_.add(where + "absolute paths are not followed, only files next to the MTL" + map.fallback);
         continue;
       }
       std::error_code ec;
       const fs::path real = fs::canonical(mtl_dir / file, ec);
       if (ec) {
-        warnings_.add(where + (mtl_dir / file).string() + ": " + ec.message() + fallback);
+        warnings_.add(where + (mtl_dir / file).string() + ": " + ec.message() + map.fallback);
         continue;
       }
       if (std::mismatch(real_dir.begin(), real_dir.end(), real.begin(), real.end()).first != real_dir.end()) {
-        warnings_.add(where + "resolves to " + real.string() + ", outside the model's folder; not read" + fallback);
+        warnings_.add(where + "resolves to " + real.string() + ", outside the model's folder; not read" + map.fallback);
         continue;
       }
       if (!fs::is_regular_file(real, ec)) {
-        warnings_.add(where + real.string() + ": not a regular file" + fallback);
+        warnings_.add(where + real.string() + ": not a regular file" + map.fallback);
         continue;
       }
-      warnings_.add(where + "texture maps are not rendered yet" + fallback);
+      auto [entry, added] = textures_.try_emplace(real.string());
+      if (added) {
+        try {
+          Texture t = load_texture_file(real.string(), limits_, texture_bytes_in_use_);
+          texture_bytes_in_use_ += texture_bytes(t.levels[0].width, t.levels[0].height);
+          entry->second.texture = std::make_shared<const Texture>(std::move(t));
+        } catch (const InputError& e) {
+          entry->second.problem = e.what();
+        }
+      }
+      if (entry->second.texture) {
+        *map.slot = entry->second.texture;
+      } else {
+        warnings_.add(where + "cannot be used: " + entry->second.problem + map.fallback);
+      }
     }
   }
+
+  // A texture file's outcome, by its resolved path: loaded, or why not.
+  struct TextureEntry {
+    std::shared_ptr<const Texture> texture;
+    std::string problem;
+  };
 
   std::string obj_path_;
   fs::path obj_dir_;
@@ -822,6 +860,9 @@ class SafeMtlReader : public tinyobj::MaterialReader {
   Warnings& warnings_;
   std::vector<Material>& materials_;  // ours, in step with tinyobj's list
   std::map<std::string, bool> loaded_;  // our file name -> did it load
+  bool textures_wanted_;
+  std::map<std::string, TextureEntry> textures_;
+  std::uint64_t texture_bytes_in_use_ = 0;
 };
 
 // ---------------------------------------------------------------------------
@@ -914,18 +955,24 @@ bool unit(const glm::dvec3& v, glm::vec3& out) {
   return true;
 }
 
-// Positions and normals must be finite and within +-kMaxCoordinate.
+// Positions, normals and texture coordinates must be finite and within
+// +-kMaxCoordinate (texture coordinates have 2 components in tinyobj's array).
 void check_values(const std::string& path, const Buffer& buf, const std::vector<tinyobj::real_t>& values,
                   Element kind) {
-  for (std::size_t i = 0; i + 2 < values.size(); i += 3) {
-    const double x = values[i], y = values[i + 1], z = values[i + 2];
-    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
-    if (finite && std::abs(x) <= kMaxCoordinate && std::abs(y) <= kMaxCoordinate && std::abs(z) <= kMaxCoordinate) {
-      continue;
+  const std::size_t n = kind == Element::texcoord ? 2 : 3;
+  for (std::size_t i = 0; i + n - 1 < values.size(); i += n) {
+    bool ok = true;
+    for (std::size_t k = 0; k < n; ++k) ok = ok && std::isfinite(values[i + k]) && std::abs(values[i + k]) <= kMaxCoordinate;
+    if (ok) continue;
+    bool finite = true;
+    std::string text;
+    for (std::size_t k = 0; k < n; ++k) {
+      finite = finite && std::isfinite(values[i + k]);
+      text += (k ? ", " : "") + num(values[i + k]);
     }
-    const char* what = kind == Element::position ? "position" : "normal";
-    throw InputError(path, find_element_line(buf, kind, i / 3),
-                     std::string(what) + " (" + num(x) + ", " + num(y) + ", " + num(z) + ") " +
+    const char* what = kind == Element::position ? "position" : kind == Element::normal ? "normal" : "texture coordinate (vt)";
+    throw InputError(path, find_element_line(buf, kind, i / n),
+                     std::string(what) + " (" + text + ") " +
                          (finite ? "has a coordinate beyond +-" + num(kMaxCoordinate) : "is not finite"));
   }
 }
@@ -982,30 +1029,42 @@ void for_each_face(const std::vector<tinyobj::shape_t>& shapes, const ObjScan& s
   if (face != scan.faces) throw mismatch();
 }
 
-// Mesh vertices, one per distinct (OBJ position, normal key, material); a
-// corner's normal key is its vn index, its crease group, or 0 for plain
-// smooth normals. Each OBJ position heads a chain of the vertices made from
-// it, so a lookup walks a handful of entries instead of hashing.
+// Mesh vertices, one per distinct (OBJ position, normal key, texture
+// coordinate, material); a corner's normal key is its vn index, its crease
+// group, or 0 for plain smooth normals, and its texture coordinate its vt
+// index (kNone for none: (0, 0)). Texture coordinates are only part of the
+// key when the mesh has them, so a file without vt splits exactly as before.
+// Each OBJ position heads a chain of the vertices made from it, so a lookup
+// walks a handful of entries instead of hashing.
 class VertexBuilder {
  public:
-  VertexBuilder(Mesh& mesh, const Xyz& pos) : mesh_(mesh), pos_(pos), head_(pos.size(), kNone) {
+  // `uvs`: tinyobj's u,v array, or null when the mesh gets no texture coordinates.
+  VertexBuilder(Mesh& mesh, const Xyz& pos, const std::vector<tinyobj::real_t>* uvs)
+      : mesh_(mesh), pos_(pos), uvs_(uvs), head_(pos.size(), kNone) {
     mesh.positions.reserve(pos.size());
     mesh.normals.reserve(pos.size());
+    if (uvs_) mesh.uvs.reserve(pos.size());
     mesh.vertex_material.reserve(pos.size());
     key_.reserve(pos.size());
     next_.reserve(pos.size());
   }
-  std::uint32_t get(std::uint32_t p, std::uint32_t key, std::uint32_t material, const glm::vec3& normal) {
+  std::uint32_t get(std::uint32_t p, std::uint32_t key, int vt, std::uint32_t material, const glm::vec3& normal) {
+    const std::uint32_t t = uv_key(vt);
     for (std::uint32_t v = head_[p]; v != kNone; v = next_[v]) {
-      if (key_[v] == key && mesh_.vertex_material[v] == material) return v;
+      if (key_[v] == key && mesh_.vertex_material[v] == material && (!uvs_ || uv_key_[v] == t)) return v;
     }
-    return add(p, key, material, normal);
+    return add(p, key, vt, material, normal);
   }
   // With key kNone, a vertex no lookup will ever share.
-  std::uint32_t add(std::uint32_t p, std::uint32_t key, std::uint32_t material, const glm::vec3& normal) {
+  std::uint32_t add(std::uint32_t p, std::uint32_t key, int vt, std::uint32_t material, const glm::vec3& normal) {
     const auto v = static_cast<std::uint32_t>(mesh_.positions.size());
     mesh_.positions.push_back(pos_[p]);
     mesh_.normals.push_back(normal);
+    if (uvs_) {
+      const std::uint32_t t = uv_key(vt);
+      mesh_.uvs.push_back(t == kNone ? glm::vec2(0.0f) : glm::vec2((*uvs_)[2 * t], (*uvs_)[2 * t + 1]));
+      uv_key_.push_back(t);
+    }
     mesh_.vertex_material.push_back(material);
     key_.push_back(key);
     next_.push_back(head_[p]);
@@ -1017,9 +1076,12 @@ class VertexBuilder {
   std::uint32_t next(std::uint32_t v) const { return next_[v]; }
 
  private:
+  static std::uint32_t uv_key(int vt) { return vt >= 0 ? static_cast<std::uint32_t>(vt) : kNone; }
+
   Mesh& mesh_;
   const Xyz& pos_;
-  std::vector<std::uint32_t> head_, next_, key_;
+  const std::vector<tinyobj::real_t>* uvs_;
+  std::vector<std::uint32_t> head_, next_, key_, uv_key_;
 };
 
 // Crease-aware smooth normals: at each position, the faces that use it are
@@ -1108,7 +1170,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
   {
     std::vector<tinyobj::material_t> tiny_materials;
     std::string warn, err;
-    SafeMtlReader reader(path, limits, options.mtl, scan, warnings, materials);
+    SafeMtlReader reader(path, options, scan, warnings, materials);
     BufferStreambuf sb(buf);
     std::istream in(&sb);
     if (!tinyobj::LoadObj(&attrib, &shapes, &tiny_materials, &warn, &err, &in, &reader, /*triangulate=*/false,
@@ -1120,6 +1182,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
 
   check_values(path, buf, attrib.vertices, Element::position);
   check_values(path, buf, attrib.normals, Element::normal);
+  check_values(path, buf, attrib.texcoords, Element::texcoord);
   const Xyz pos{attrib.vertices};
   const std::size_t nv = pos.size();
   const std::size_t nn = attrib.normals.size() / 3;
@@ -1127,19 +1190,22 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
 
   // Every index of every corner, before anything is built. tinyobj has
   // already made them 0-based (relative ones too) but not range-checked them.
-  std::uint64_t corners = 0, corners_with_normal = 0;
+  std::uint64_t corners = 0, corners_with_normal = 0, corners_with_uv = 0;
+  std::vector<std::uint64_t> corners_without_uv(materials.size() + 1, 0);  // by material id (+1: the default)
   const auto in_range = [](int idx, std::size_t count) { return idx >= 0 && static_cast<std::size_t>(idx) < count; };
-  for_each_face(shapes, scan, path, [&](const tinyobj::index_t* c, std::uint32_t n, int, std::uint64_t face) {
+  for_each_face(shapes, scan, path, [&](const tinyobj::index_t* c, std::uint32_t n, int id, std::uint64_t face) {
     for (std::uint32_t k = 0; k < n; ++k) {
       if (!in_range(c[k].vertex_index, nv) || !(in_range(c[k].normal_index, nn) || c[k].normal_index == -1) ||
           !(in_range(c[k].texcoord_index, nt) || c[k].texcoord_index == -1)) {
         throw_index_error(path, find_element_line(buf, Element::face, face), k, c[k], nv, nn, nt);
       }
       corners_with_normal += c[k].normal_index >= 0;
+      corners_with_uv += c[k].texcoord_index >= 0;
+      if (c[k].texcoord_index < 0) ++corners_without_uv[id >= 0 && static_cast<std::size_t>(id) < materials.size() ? id : materials.size()];
     }
     corners += n;
   });
-  attrib.texcoords = {};
+  if (corners_with_uv == 0) attrib.texcoords = {};
 
   // Fan triangulation (c0, ck, ck+1) of every face; exact for the convex
   // faces OBJ exporters write (concave ones would need ear clipping).
@@ -1165,7 +1231,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
 
   Mesh& mesh = result.mesh;
   mesh.triangles.reserve(scan.triangles);
-  VertexBuilder vertices(mesh, pos);
+  VertexBuilder vertices(mesh, pos, corners_with_uv > 0 ? &attrib.texcoords : nullptr);
   result.normals_from_file = corners_with_normal == corners;
   const bool crease = options.crease_angle_deg > 0.0f && options.crease_angle_deg < 180.0f;
   if (result.normals_from_file) {
@@ -1191,11 +1257,11 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
           if (!unit(face_cross(pos[a.vertex_index], pos[b.vertex_index], pos[d.vertex_index]), face_normal)) {
             face_normal = glm::vec3(0.0f, 0.0f, 1.0f);
           }
-          tri[j] = vertices.add(p, kNone, mat, face_normal);
+          tri[j] = vertices.add(p, kNone, cs[j]->texcoord_index, mat, face_normal);
           ++repaired;
           first_bad = std::min(first_bad, n);
         } else {
-          tri[j] = vertices.get(p, static_cast<std::uint32_t>(n), mat, u);
+          tri[j] = vertices.get(p, static_cast<std::uint32_t>(n), cs[j]->texcoord_index, mat, u);
         }
       }
       mesh.triangles.push_back(tri);
@@ -1214,12 +1280,13 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
     fan([&](const tinyobj::index_t& a, const tinyobj::index_t& b, const tinyobj::index_t& d, std::uint32_t mat) {
       const auto t = static_cast<std::uint32_t>(mesh.triangles.size());
       const glm::uvec3 p(a.vertex_index, b.vertex_index, d.vertex_index);
+      const int vt[3] = {a.texcoord_index, b.texcoord_index, d.texcoord_index};
       const glm::dvec3 c = face_cross(pos[p.x], pos[p.y], pos[p.z]);
       glm::uvec3 tri;
       for (int j = 0; j < 3; ++j) {
         sum[p[j]] += c;
         if (first_tri[p[j]] == kNone) first_tri[p[j]] = t;
-        tri[j] = vertices.get(p[j], 0, mat, glm::vec3(0.0f));
+        tri[j] = vertices.get(p[j], 0, vt[j], mat, glm::vec3(0.0f));
       }
       mesh.triangles.push_back(tri);
     });
@@ -1237,11 +1304,14 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
   } else {
     std::vector<glm::uvec3> tris;
     std::vector<std::uint32_t> mats;
+    std::vector<glm::ivec3> vts;  // the corners' vt indices, only when the mesh has texture coordinates
     tris.reserve(scan.triangles);
     mats.reserve(scan.triangles);
+    if (corners_with_uv > 0) vts.reserve(scan.triangles);
     fan([&](const tinyobj::index_t& a, const tinyobj::index_t& b, const tinyobj::index_t& d, std::uint32_t mat) {
       tris.emplace_back(a.vertex_index, b.vertex_index, d.vertex_index);
       mats.push_back(mat);
+      if (corners_with_uv > 0) vts.emplace_back(a.texcoord_index, b.texcoord_index, d.texcoord_index);
     });
     std::vector<std::uint32_t> group;
     std::vector<glm::vec3> group_normal;
@@ -1250,7 +1320,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
       glm::uvec3 tri;
       for (int j = 0; j < 3; ++j) {
         const std::uint32_t g = group[3 * t + j];
-        tri[j] = vertices.get(tris[t][j], g, mats[t], group_normal[g]);
+        tri[j] = vertices.get(tris[t][j], g, vts.empty() ? -1 : vts[t][j], mats[t], group_normal[g]);
       }
       mesh.triangles.push_back(tri);
     }
@@ -1283,6 +1353,28 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
     Material d;
     d.name = "default";
     materials.push_back(d);
+  }
+  // A texture needs texture coordinates: without any vt it cannot be
+  // placed, so it is not applied (and says so once per map).
+  if (mesh.uvs.empty()) {
+    for (Material& m : materials) {
+      for (auto [key, slot, fallback] : {std::tuple{"map_Kd", &m.map_kd, "Kd"}, std::tuple{"map_Ks", &m.map_ks, "Ks"},
+                                         std::tuple{"map_d", &m.map_d, "opaque"}}) {
+        if (!*slot) continue;
+        warnings.add(path + ": material '" + m.name + "': " + key + " '" + (*slot)->name +
+                     "' is not applied: the model has no texture coordinates (vt lines); using " + fallback);
+        slot->reset();
+      }
+    }
+  } else {
+    // Corners without vt are common where a material has no texture; only
+    // a textured material's are worth a word.
+    for (std::size_t i = 0; i < materials.size(); ++i) {
+      const Material& m = materials[i];
+      if ((m.map_kd || m.map_ks || m.map_d) && corners_without_uv[i] > 0)
+        warnings.add(path + ": material '" + m.name + "' has a texture map, but " + with_commas(corners_without_uv[i]) +
+                     " of its face corners have no texture coordinate (vt); they use (0, 0)");
+    }
   }
   mesh.materials = std::move(materials);
   result.warnings = warnings.take();

@@ -587,7 +587,7 @@ glm::mat4 read_transform(const Reader& r, const Node& n) {
 
 SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file) {
   SceneSpec s;
-  r.keys(root, {"comment", "model", "crease_angle", "mtl", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
+  r.keys(root, {"comment", "model", "crease_angle", "mtl", "textures", "camera", "image", "shading", "ambient", "material", "lights", "transform"});
   if (auto v = r.get(root, "comment")) r.string(*v);
   if (auto v = r.get(root, "model")) {
     const std::string model = r.string(*v);
@@ -606,6 +606,7 @@ SceneSpec read_scene(const Reader& r, const Node& root, const std::string& file)
     if (!parse_mtl_mapping(name, mapping)) r.fail(*v, "'" + name + "' is not an MTL mapping (policy, raw)");
     s.mtl = mapping;
   }
+  if (auto v = r.get(root, "textures")) s.textures = r.boolean(*v);
   if (auto v = r.get(root, "camera")) read_camera(r, *v, s);
   if (auto v = r.get(root, "image")) read_image(r, *v, s);
   if (auto v = r.get(root, "shading")) read_shading(r, *v, s);
@@ -825,6 +826,7 @@ void merge_spec(SceneSpec& base, const SceneSpec& over) {
   take(base.two_sided, over.two_sided);
   take(base.crease_angle_deg, over.crease_angle_deg);
   take(base.mtl, over.mtl);
+  take(base.textures, over.textures);
   const MaterialOverride& m = over.material;
   if (m.has_ka) base.material.has_ka = true, base.material.ka = m.ka;
   if (m.has_kd) base.material.has_kd = true, base.material.kd = m.kd;
@@ -1055,6 +1057,7 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
   if (spec.terms) st.terms = *spec.terms;
   if (spec.cull_back_faces) st.cull_back_faces = *spec.cull_back_faces;
   st.two_sided = spec.two_sided.value_or(TwoSided::automatic);
+  st.textures = spec.textures.value_or(true);
   for (int side : {st.width, st.height})
     if (side < 1 || side > limits.max_image_side)
       throw UsageError("the image size " + std::to_string(st.width) + "x" + std::to_string(st.height) +
@@ -1075,6 +1078,7 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
     options.limits = limits;
     if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
     options.mtl = spec.mtl.value_or(MtlMapping::policy);
+    options.textures = st.textures;  // --no-textures: the files are not read at all
     ObjLoadResult loaded = load_obj(*spec.model, options);
     sc.mesh = std::move(loaded.mesh);
     out.warnings.insert(out.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -62,7 +63,12 @@ std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_
 
 }  // namespace
 
-Texture load_texture_file(const std::string& path, const Limits& limits) {
+std::uint64_t texture_bytes(int width, int height) {
+  return static_cast<std::uint64_t>(std::max(width, 0)) * static_cast<std::uint64_t>(std::max(height, 0)) *
+         kBytesPerTexel;
+}
+
+Texture load_texture_file(const std::string& path, const Limits& limits, std::uint64_t bytes_in_use) {
   const std::vector<unsigned char> data = read_file(path, limits.max_file_bytes);
   if (data.size() > static_cast<std::size_t>(INT32_MAX)) throw InputError(path, 0, "texture file is too large");
   const int n = static_cast<int>(data.size());
@@ -73,11 +79,14 @@ Texture load_texture_file(const std::string& path, const Limits& limits) {
     throw InputError(path, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) +
                                   ", over the limit of " + std::to_string(limits.max_image_side) +
                                   " per side (raise it with --max-size)");
-  const std::uint64_t bytes = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * kBytesPerTexel;
-  if (bytes > limits.max_memory_bytes)
+  const std::uint64_t bytes = texture_bytes(w, h);
+  if (bytes > limits.max_memory_bytes || bytes_in_use > limits.max_memory_bytes - bytes) {
+    const std::string others =
+        bytes_in_use > 0 ? ", with the model's other textures (" + std::to_string(bytes_in_use >> 20) + " MiB)" : "";
     throw InputError(path, 0, "texture " + std::to_string(w) + "x" + std::to_string(h) + " needs about " +
-                                  std::to_string(bytes >> 20) + " MiB, over the limit of " +
+                                  std::to_string(bytes >> 20) + " MiB" + others + ", over the limit of " +
                                   std::to_string(limits.max_memory_bytes >> 20) + " MiB (raise it with --max-memory-mb)");
+  }
   int dw = 0, dh = 0, dc = 0;
   std::unique_ptr<unsigned char, void (*)(void*)> pixels(stbi_load_from_memory(data.data(), n, &dw, &dh, &dc, 4),
                                                           stbi_image_free);

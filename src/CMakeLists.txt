@@ -67,6 +67,7 @@ add_library(shadelab_core
   io/texture_file.cpp
   io/image_io.cpp
   io/scene_file.cpp
+  gen/checker_obj.cpp
   gen/generators.cpp
   gen/lod.cpp
   compare/diff.cpp

@@ -52,6 +52,39 @@ TEST(ModelDefaults, SharedModelsLookRightWithNoFlags) {
   }
 }
 
+// The textured examples the project generates (models/, each OBJ with an
+// MTL beside it: gen --checker) meet the same measures with no flags.
+TEST(ModelDefaults, GeneratedTexturedModelsLookRightWithNoFlags) {
+  const fs::path models = fs::path(SHADELAB_SOURCE_DIR) / "models";
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(models)) {
+    if (entry.path().extension() != ".obj") continue;
+    if (!fs::exists(fs::path(entry.path()).replace_extension(".mtl"))) continue;
+    SceneSpec spec;
+    spec.model = entry.path().string();
+    RenderSettings base;
+    base.width = 400, base.height = 300;
+    const ResolvedScene rs = resolve_scene(spec, base, Limits{});
+    EXPECT_TRUE(rs.warnings.empty()) << entry.path() << ": " << rs.warnings.front();
+    bool textured = false;
+    for (const Material& m : rs.scene.mesh.materials) textured |= m.map_kd != nullptr;
+    EXPECT_TRUE(textured) << entry.path() << ": its MTL names a texture that did not load";
+    EXPECT_EQ(rs.scene.mesh.uvs.size(), rs.scene.mesh.positions.size()) << entry.path();
+    const shadelab::testing::FrameMeasures m = shadelab::testing::measure_frame(render(rs.scene, rs.settings));
+    const std::string name = entry.path().filename().string();
+    std::printf("  %-40s %s\n", name.c_str(), shadelab::testing::measures_row(m).c_str());
+    ASSERT_GT(m.covered, 0u) << name;
+    EXPECT_LE(m.saturated, 0.10) << name;
+    EXPECT_LE(m.black, 0.25) << name;
+    EXPECT_GE(m.mean_luminance, 0.12) << name;
+    EXPECT_LE(m.mean_luminance, 0.85) << name;
+    EXPECT_GE(m.span, 0.65) << name;
+    EXPECT_LE(m.border, 0.01) << name;
+    ++checked;
+  }
+  EXPECT_GE(checked, 2) << "models/ should hold the generated textured examples (gen torus/plane --checker)";
+}
+
 // The measurements behind the two-sided default (docs/scene-format.md):
 // each shared model with --two-sided off, on and auto. auto leaves at most
 // 1 % more of a model's pixels black than off (a back face lit with -n can

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -65,6 +66,22 @@ TEST(Models, CommittedFilesMatchTheGenerator) {
     ASSERT_EQ(r.exit_code, 0) << first << ": " << r.describe();
     EXPECT_EQ(read_file(out), read_file(entry.path())) << entry.path() << " differs from: " << first;
     ++checked;
+  }
+  // What gen writes beside an OBJ (a textured model's MTL and PNG) is
+  // committed too, byte for byte, and nothing else is: every other file of
+  // models/ is an OBJ or its README.
+  std::set<std::string> companions;
+  for (const auto& entry : fs::directory_iterator(tmp)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".obj") continue;
+    companions.insert(name);
+    ASSERT_TRUE(fs::exists(models / name)) << "gen wrote " << name << " beside a model, but models/ does not have it";
+    EXPECT_EQ(read_file(entry.path()), read_file(models / name)) << (models / name) << " differs from what gen writes";
+  }
+  for (const auto& entry : fs::directory_iterator(models)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".obj" || name == "README.md") continue;
+    EXPECT_TRUE(companions.count(name)) << (models / name) << " is not written by any model's gen command";
   }
   fs::remove_all(tmp);
   EXPECT_GE(checked, 5);

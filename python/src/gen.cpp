@@ -43,12 +43,13 @@ void bind_gen(py::module_& m) {
       "Subdivided icosahedron: 20 * 4^level triangles (gen icosphere)");
   gen.def(
       "torus",
-      [](float major, float minor, int major_segments, int minor_segments, const C& center) {
-        return build([&] { return make_torus(vec3(center), major, minor, major_segments, minor_segments); });
+      [](float major, float minor, int major_segments, int minor_segments, const C& center, bool uvs) {
+        return build([&] { return make_torus(vec3(center), major, minor, major_segments, minor_segments, uvs); });
       },
       py::kw_only(), py::arg("major") = 1.0f, py::arg("minor") = 0.25f, py::arg("major_segments") = 64,
-      py::arg("minor_segments") = 32, py::arg("center") = origin,
-      "Torus around +Y: 2 * major_segments * minor_segments triangles (gen torus)");
+      py::arg("minor_segments") = 32, py::arg("center") = origin, py::arg("uvs") = false,
+      "Torus around +Y: 2 * major_segments * minor_segments triangles (gen torus); uvs=True adds texture "
+      "coordinates (gen torus --uvs)");
   gen.def(
       "cube",
       [](float size, int subdiv, const C& center) {
@@ -58,14 +59,16 @@ void bind_gen(py::module_& m) {
       "Axis-aligned cube with flat faces: 12 * subdiv^2 triangles (gen cube)");
   gen.def(
       "plane",
-      [](float size, int subdiv, const std::string& diagonal, const C& center) {
+      [](float size, int subdiv, const std::string& diagonal, const C& center, bool uvs) {
         if (diagonal != "forward" && diagonal != "backward")
           throw UsageError("diagonal must be 'forward' or 'backward', got '" + diagonal + "'");
         const Diagonal d = diagonal == "backward" ? Diagonal::backward : Diagonal::forward;
-        return build([&] { return make_plane(vec3(center), size, subdiv, d); });
+        return build([&] { return make_plane(vec3(center), size, subdiv, d, uvs); });
       },
       py::kw_only(), py::arg("size") = 2.0f, py::arg("subdiv") = 1, py::arg("diagonal") = "forward",
-      py::arg("center") = origin, "Square in the XZ plane facing +Y: 2 * subdiv^2 triangles (gen plane)");
+      py::arg("center") = origin, py::arg("uvs") = false,
+      "Square in the XZ plane facing +Y: 2 * subdiv^2 triangles (gen plane); uvs=True adds texture coordinates "
+      "(gen plane --uvs)");
 }
 
 }  // namespace shadelab::python

@@ -74,6 +74,28 @@ std::vector<glm::vec3> read_vec3s(const py::handle& obj, const char* name, py::s
   return out;
 }
 
+// (N, 2) real numbers -> float32 texture coordinates, each finite and within
+// the loader's bound (as OBJ vt lines).
+std::vector<glm::vec2> read_uvs(const py::handle& obj, py::ssize_t rows) {
+  const char* name = "uvs";
+  py::array a = as_array(obj, name);
+  require_kind(a, name, "fiu", "a float array (float32 or float64)");
+  require_shape(a, name, rows, 2);
+  const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  const float* data = f.data();
+  const auto n = static_cast<std::size_t>(f.shape(0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 2; ++k)
+      if (!(std::abs(static_cast<double>(data[2 * i + k])) <= kMaxCoordinate))
+        throw UsageError("uvs[" + std::to_string(i) + "] = (" + py::repr(py::float_(data[2 * i])).cast<std::string>() +
+                         ", " + py::repr(py::float_(data[2 * i + 1])).cast<std::string>() + ")" +
+                         (std::isfinite(data[2 * i + k]) ? " is beyond +-1e15 (the OBJ loader's limit)"
+                                                         : " is not finite (as float32)"));
+  std::vector<glm::vec2> out(n);
+  std::memcpy(out.data(), data, n * sizeof(glm::vec2));
+  return out;
+}
+
 // Integers in [0, bound) from an integer array of the given shape.
 std::vector<std::uint32_t> read_indices(const py::handle& obj, const char* name, py::ssize_t rows, py::ssize_t cols,
                                         std::uint64_t bound, const std::string& bound_text) {
@@ -138,7 +160,7 @@ py::list materials_of(const Mesh& mesh) {
 }
 
 PyMesh make_mesh(const py::object& positions, const py::object& indices, const py::object& normals,
-                 const py::object& material_ids, const py::object& materials) {
+                 const py::object& material_ids, const py::object& materials, const py::object& uvs) {
   PyMesh out;
   Mesh& mesh = out.mesh;
   mesh.positions = read_vec3s(positions, "positions", -1);
@@ -160,6 +182,7 @@ PyMesh make_mesh(const py::object& positions, const py::object& indices, const p
                                         "there " + std::string(count == 1 ? "is 1 material" : "are " +
                                                                                    std::to_string(count) + " materials"));
   }
+  if (!uvs.is_none()) mesh.uvs = read_uvs(uvs, n);
   if (normals.is_none()) {
     compute_smooth_normals(mesh);  // the lecture's convention, as for an OBJ without vn
   } else {
@@ -180,15 +203,17 @@ PyMesh make_mesh(const py::object& positions, const py::object& indices, const p
 
 void bind_mesh(py::module_& m) {
   py::class_<PyMesh>(m, "Mesh",
-                     "A triangle mesh: positions (N x 3 float32), normals (N x 3, unit length), indices (T x 3 "
-                     "uint32, any winding), material_ids (N uint32) and materials. Arrays are read-only views.")
+                     "A triangle mesh: positions (N x 3 float32), normals (N x 3, unit length), uvs (N x 2 "
+                     "float32 texture coordinates, or None), indices (T x 3 uint32, any winding), material_ids (N "
+                     "uint32) and materials. Arrays are read-only views; uvs can be assigned.")
       .def(py::init(&make_mesh), py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(),
-           py::arg("material_ids") = py::none(), py::arg("materials") = py::none(),
+           py::arg("material_ids") = py::none(), py::arg("materials") = py::none(), py::arg("uvs") = py::none(),
            "Mesh(positions, indices, normals=None, material_ids=None, materials=None). positions: (N, 3) real "
            "numbers, finite, within +-1e15; indices: (T, 3) integers in [0, N); normals: (N, 3) unit vectors, or None "
            "for area-weighted smooth normals (as for an OBJ without vn); material_ids: (N,) integers indexing "
            "materials; materials: a list of dicts with the scene format's material keys (ka, kd, ks, shininess) "
-           "and an optional name. Anything else raises ValueError.")
+           "and an optional name; uvs: (N, 2) texture coordinates (OBJ vt: v = 0 at the image's bottom row), "
+           "finite, within +-1e15, or None. Anything else raises ValueError.")
       .def_property_readonly("positions",
                              [](py::object self) {
                                const Mesh& mesh = self.cast<const PyMesh&>().mesh;
@@ -199,6 +224,22 @@ void bind_mesh(py::module_& m) {
                                const Mesh& mesh = self.cast<const PyMesh&>().mesh;
                                return readonly_view(&mesh.normals.data()->x, mesh.normals.size(), 3, self);
                              })
+      .def_property(
+          "uvs",
+          [](py::object self) -> py::object {
+            const Mesh& mesh = self.cast<const PyMesh&>().mesh;
+            if (mesh.uvs.empty()) return py::none();
+            return readonly_view(&mesh.uvs.data()->x, mesh.uvs.size(), 2, self);
+          },
+          [](PyMesh& p, const py::object& uvs) {
+            if (uvs.is_none()) {
+              p.mesh.uvs.clear();
+            } else {
+              p.mesh.uvs = read_uvs(uvs, static_cast<py::ssize_t>(p.mesh.positions.size()));
+            }
+          },
+          "texture coordinates, (N, 2) float32 (a read-only view), or None when the mesh has none; assign an "
+          "(N, 2) array (validated as in Mesh()) or None")
       .def_property_readonly("indices",
                              [](py::object self) {
                                const Mesh& mesh = self.cast<const PyMesh&>().mesh;
@@ -228,7 +269,7 @@ void bind_mesh(py::module_& m) {
             write_obj(path, p.mesh, "written by the shadelab Python module", normals);
           },
           py::arg("path"), py::arg("normals") = true,
-          "Writes the mesh as OBJ (v, vn, f; shortest exact numbers), as `shadelab gen` does.")
+          "Writes the mesh as OBJ (v, vt when it has uvs, vn, f; shortest exact numbers), as `shadelab gen` does.")
       .def("__repr__", [](const PyMesh& p) {
         return "<shadelab.Mesh " + std::to_string(p.mesh.vertex_count()) + " vertices, " +
                std::to_string(p.mesh.triangle_count()) + " triangles>";
@@ -236,8 +277,9 @@ void bind_mesh(py::module_& m) {
 
   m.def(
       "load_obj",
-      [](const std::string& path, std::optional<float> crease_angle) {
+      [](const std::string& path, std::optional<float> crease_angle, bool textures) {
         ObjLoadOptions options;
+        options.textures = textures;
         if (crease_angle) {
           if (!(*crease_angle >= 0.0f && *crease_angle <= 180.0f))
             throw UsageError("crease_angle must be in [0, 180] degrees");
@@ -251,9 +293,10 @@ void bind_mesh(py::module_& m) {
         warn_all(loaded.warnings);
         return PyMesh{std::move(loaded.mesh)};
       },
-      py::arg("path"), py::arg("crease_angle") = py::none(),
+      py::arg("path"), py::arg("crease_angle") = py::none(), py::arg("textures") = true,
       "Loads an OBJ (and its MTL) with the CLI's loader: its checks, limits, messages and warnings "
-      "(ShadelabWarning). crease_angle: for a file without normals, as --crease-angle.");
+      "(ShadelabWarning). crease_angle: for a file without normals, as --crease-angle. textures=False: "
+      "the MTL's texture maps are not read, as --no-textures.");
 }
 
 }  // namespace shadelab::python

@@ -116,3 +116,60 @@ def test_invalid_meshes_raise_value_error(message, kwargs):
     with pytest.raises(ValueError, match=None) as e:
         shadelab.Mesh(**kwargs)
     assert message in str(e.value)
+
+
+def test_uvs_are_none_without_texture_coordinates_and_n_by_2_float32_with_them():
+    assert shadelab.gen.torus(major_segments=6, minor_segments=4).uvs is None
+    m = shadelab.gen.torus(major_segments=6, minor_segments=4, uvs=True)
+    assert m.uvs.shape == (m.vertex_count, 2) and m.uvs.dtype == np.float32
+    assert m.vertex_count == 7 * 5  # the seams' vertices doubled
+    assert not m.uvs.flags.writeable
+    assert m.uvs.min() == 0.0 and m.uvs.max() == 1.0
+    p = shadelab.gen.plane(subdiv=2, uvs=True)
+    # u along +x, v along -z: the corner at (x, z) = (-1, -1) is (u, v) = (0, 1)
+    corner = np.flatnonzero((p.positions[:, 0] == -1) & (p.positions[:, 2] == -1))[0]
+    assert tuple(p.uvs[corner]) == (0.0, 1.0)
+
+
+def test_uvs_round_trip_through_obj_files(cli, tmp_path):
+    m = shadelab.gen.plane(subdiv=3, uvs=True)
+    path = tmp_path / "plane_uv.obj"
+    m.write_obj(str(path))
+    loaded = shadelab.load_obj(str(path))
+    same_mesh(m, loaded)
+    assert np.array_equal(m.uvs[m.indices], loaded.uvs[loaded.indices])
+    # the CLI's gen writes the same texture coordinates, and its checker MTL and PNG
+    obj = tmp_path / "torus_checker.obj"
+    run(cli, "gen", "torus", "--major-segments", 8, "--minor-segments", 4, "--checker", 4, "-o", obj)
+    assert (tmp_path / "torus_checker.mtl").exists() and (tmp_path / "torus_checker_checker.png").exists()
+    from_cli = shadelab.load_obj(str(obj))
+    generated = shadelab.gen.torus(major_segments=8, minor_segments=4, uvs=True)
+    assert np.array_equal(generated.uvs[generated.indices], from_cli.uvs[from_cli.indices])
+    no_tex = shadelab.load_obj(str(obj), textures=False)
+    assert np.array_equal(no_tex.uvs, from_cli.uvs)
+
+
+def test_uvs_from_numpy_are_validated_and_assignable():
+    m = shadelab.gen.plane(subdiv=1)
+    n = m.vertex_count
+    good = np.linspace(0, 1, 2 * n).reshape(n, 2)
+    mesh = shadelab.Mesh(m.positions, m.indices, uvs=good)
+    assert mesh.uvs.dtype == np.float32 and np.array_equal(mesh.uvs, good.astype(np.float32))
+    with pytest.raises(ValueError, match=r"uvs must have shape \(4, 2\), got \(4, 3\)"):
+        shadelab.Mesh(m.positions, m.indices, uvs=np.zeros((n, 3)))
+    with pytest.raises(ValueError, match=r"uvs must have shape \(4, 2\), got \(3, 2\)"):
+        shadelab.Mesh(m.positions, m.indices, uvs=np.zeros((n - 1, 2)))
+    bad = good.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match=r"uvs\[2\] = .* is not finite"):
+        shadelab.Mesh(m.positions, m.indices, uvs=bad)
+    with pytest.raises(ValueError, match="uvs must be a float array"):
+        shadelab.Mesh(m.positions, m.indices, uvs=np.array([["a", "b"]] * n))
+    bad[2, 1] = 1e20
+    with pytest.raises(ValueError, match=r"beyond \+-1e15"):
+        mesh.uvs = bad
+    assert np.array_equal(mesh.uvs, good.astype(np.float32))  # a refused assignment changes nothing
+    mesh.uvs = good[::-1].copy()
+    assert np.array_equal(mesh.uvs, good[::-1].astype(np.float32))
+    mesh.uvs = None
+    assert mesh.uvs is None

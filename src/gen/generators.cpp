@@ -72,6 +72,11 @@ class Builder {
     mesh_.normals.emplace_back(n);
     return static_cast<std::uint32_t>(mesh_.positions.size() - 1);
   }
+  // The same with texture coordinates (u, v).
+  std::uint32_t vertex(dvec3 offset, dvec3 n, double u, double v) {
+    mesh_.uvs.emplace_back(u, v);
+    return vertex(offset, n);
+  }
   void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) { mesh_.triangles.emplace_back(a, b, c); }
   // a, b, c, d counter-clockwise seen from outside; split along a-c.
   void quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
@@ -203,7 +208,8 @@ Mesh make_icosphere(glm::vec3 center, float radius, int level) {
   return b.take();
 }
 
-Mesh make_torus(glm::vec3 center, float major_radius, float minor_radius, int major_segments, int minor_segments) {
+Mesh make_torus(glm::vec3 center, float major_radius, float minor_radius, int major_segments, int minor_segments,
+                bool uvs) {
   check_size("torus", "major radius", major_radius);
   check_size("torus", "minor radius", minor_radius);
   require(minor_radius < major_radius, "torus: the minor radius (" + num(minor_radius) +
@@ -216,20 +222,28 @@ Mesh make_torus(glm::vec3 center, float major_radius, float minor_radius, int ma
 
   const int M = major_segments, N = minor_segments;
   const double R = major_radius, r = minor_radius;
+  // With uvs the seams (i = M, j = N) get their own vertices, at the same
+  // points as i = 0, j = 0 but with u = 1, v = 1.
+  const int MI = uvs ? M + 1 : M, NJ = uvs ? N + 1 : N;
   Builder b(center);
-  b.reserve(static_cast<std::size_t>(M) * N, 2 * static_cast<std::size_t>(M) * N);
+  b.reserve(static_cast<std::size_t>(MI) * NJ, 2 * static_cast<std::size_t>(M) * N);
   // Ring i at azimuth phi = 2 pi i / M around +Y; tube angle theta = 2 pi j / N.
   //   n = (cos theta cos phi, sin theta, cos theta sin phi),  p = R (cos phi, 0, sin phi) + r n.
-  for (int i = 0; i < M; ++i) {
-    const double phi = 2.0 * pi * i / M;
+  for (int i = 0; i < MI; ++i) {
+    const double phi = 2.0 * pi * (i % M) / M;
     const dvec3 radial(std::cos(phi), 0.0, std::sin(phi));
-    for (int j = 0; j < N; ++j) {
-      const double theta = 2.0 * pi * j / N;
+    for (int j = 0; j < NJ; ++j) {
+      const double theta = 2.0 * pi * (j % N) / N;
       const dvec3 n = std::cos(theta) * radial + dvec3(0.0, std::sin(theta), 0.0);
-      b.vertex(R * radial + r * n, n);
+      if (uvs)
+        b.vertex(R * radial + r * n, n, static_cast<double>(i) / M, static_cast<double>(j) / N);
+      else
+        b.vertex(R * radial + r * n, n);
     }
   }
-  auto at = [&](int i, int j) { return static_cast<std::uint32_t>((i % M) * N + j % N); };
+  auto at = [&](int i, int j) {
+    return uvs ? static_cast<std::uint32_t>(i * NJ + j) : static_cast<std::uint32_t>((i % M) * N + j % N);
+  };
   // d/dtheta x d/dphi points outward: +theta then +phi is counter-clockwise.
   for (int i = 0; i < M; ++i)
     for (int j = 0; j < N; ++j) b.quad(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
@@ -271,7 +285,7 @@ Mesh make_cube(glm::vec3 center, float size, int subdiv) {
   return b.take();
 }
 
-Mesh make_plane(glm::vec3 center, float size, int subdiv, Diagonal diagonal) {
+Mesh make_plane(glm::vec3 center, float size, int subdiv, Diagonal diagonal, bool uvs) {
   check_size("plane", "size", size);
   check_count("plane", "subdiv", subdiv, 1);
   check_triangles("plane", 2.0 * subdiv * subdiv);
@@ -281,7 +295,13 @@ Mesh make_plane(glm::vec3 center, float size, int subdiv, Diagonal diagonal) {
   Builder b(center);
   b.reserve(static_cast<std::size_t>(n + 1) * (n + 1), 2 * static_cast<std::size_t>(n) * n);
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) b.vertex(dvec3(lattice(size, i, n), 0.0, lattice(size, j, n)), dvec3(0, 1, 0));
+    for (int i = 0; i <= n; ++i) {
+      const dvec3 p(lattice(size, i, n), 0.0, lattice(size, j, n));
+      if (uvs)
+        b.vertex(p, dvec3(0, 1, 0), static_cast<double>(i) / n, 1.0 - static_cast<double>(j) / n);
+      else
+        b.vertex(p, dvec3(0, 1, 0));
+    }
   auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
@@ -316,8 +336,16 @@ void append_vec3(std::string& out, const char* tag, glm::vec3 v) {
 
 }  // namespace
 
-void write_obj(const std::string& path, const Mesh& mesh, const std::string& header_comment, bool write_normals) {
+void write_obj(const std::string& path, const Mesh& mesh, const std::string& header_comment, bool write_normals,
+               const std::string& mtllib, const std::string& usemtl) {
   const std::size_t nv = mesh.positions.size();
+  const bool write_uvs = !mesh.uvs.empty();
+  if (write_uvs && mesh.uvs.size() != nv)
+    throw OutputError("cannot write " + path + ": the mesh has " + std::to_string(mesh.uvs.size()) +
+                      " texture coordinates for " + std::to_string(nv) + " positions");
+  for (std::size_t i = 0; i < mesh.uvs.size(); ++i)
+    if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y))
+      throw OutputError("cannot write " + path + ": texture coordinate " + std::to_string(i) + " is not finite");
   if (write_normals && mesh.normals.empty()) write_normals = false;
   if (write_normals && mesh.normals.size() != nv)
     throw OutputError("cannot write " + path + ": the mesh has " + std::to_string(mesh.normals.size()) +
@@ -344,17 +372,31 @@ void write_obj(const std::string& path, const Mesh& mesh, const std::string& hea
     begin = end + 1;
   }
   out += "# " + std::to_string(nv) + " vertices, " + std::to_string(mesh.triangles.size()) + " triangles\n";
+  if (!mtllib.empty()) out += "mtllib " + mtllib + "\n";
   for (const glm::vec3& p : mesh.positions) append_vec3(out, "v", p);
+  if (write_uvs)
+    for (const glm::vec2& uv : mesh.uvs) {
+      out += "vt ";
+      append_number(out, uv.x);
+      out += ' ';
+      append_number(out, uv.y);
+      out += '\n';
+    }
   if (write_normals)
     for (const glm::vec3& n : mesh.normals) append_vec3(out, "vn", n);
+  if (!usemtl.empty()) out += "usemtl " + usemtl + "\n";
   for (const glm::uvec3& t : mesh.triangles) {
     out += 'f';
     for (int k = 0; k < 3; ++k) {
       const std::string i = std::to_string(std::uint64_t{t[k]} + 1);  // OBJ indices start at 1
       out += ' ';
       out += i;
+      if (write_uvs || write_normals) {
+        out += '/';
+        if (write_uvs) out += i;
+      }
       if (write_normals) {
-        out += "//";
+        out += '/';
         out += i;
       }
     }

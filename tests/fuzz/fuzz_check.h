@@ -7,6 +7,7 @@
 
 #include "shadelab/frame.h"
 #include "shadelab/mesh.h"
+#include "shadelab/texture.h"
 #include "shadelab/render.h"
 #include "shadelab/scene.h"
 
@@ -47,6 +48,10 @@ inline void check_mesh(const Mesh& m) {
   if (m.vertex_material.size() != m.positions.size()) fail("vertex_material and positions differ in count");
   if (m.materials.empty()) fail("no materials");
   if (m.triangles.empty()) fail("no triangles after a successful load");
+  if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) fail("uvs and positions differ in count");
+  for (std::size_t v = 0; v < m.uvs.size(); ++v)
+    for (int k = 0; k < 2; ++k)
+      if (!(std::abs(m.uvs[v][k]) <= 1e15f)) fail("texture coordinate not finite or beyond 1e15", static_cast<long>(v));
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
       if (m.triangles[t][k] >= m.positions.size()) fail("triangle index out of range", static_cast<long>(t));
@@ -65,6 +70,13 @@ inline void check_mesh(const Mesh& m) {
       for (int k = 0; k < 3; ++k)
         if (!(c[k] >= 0.0f && c[k] <= 1e3f)) fail("material coefficient outside [0, 1e3]", -1, c[k]);
     if (!(mat.shininess >= 0.0f && mat.shininess <= 1e4f)) fail("shininess outside [0, 1e4]", -1, mat.shininess);
+    for (const auto* t : {mat.map_kd.get(), mat.map_ks.get(), mat.map_d.get()}) {
+      if (!t) continue;
+      if (m.uvs.empty()) fail("a texture map on a mesh without texture coordinates");
+      if (t->levels.empty() || t->levels.back().width != 1 || t->levels.back().height != 1) fail("texture without its mip chain");
+      for (const auto& level : t->levels)
+        if (level.texels.size() != static_cast<std::size_t>(level.width) * level.height) fail("texture level size");
+    }
   }
 }
 

@@ -2,9 +2,11 @@
 // loads is rendered at 32x32 in every mode.
 //
 // Input: the OBJ text, optionally followed by a line "%%MTL%%" and the text
-// of an MTL file. Both are written into a private temporary folder as m.obj
-// and m.mtl, so an OBJ line `mtllib m.mtl` loads the MTL part (any other
-// mtllib name is missing, or refused when it leaves the folder).
+// of an MTL file, optionally followed by a line "%%PNG%%" and the bytes of a
+// texture file. They are written into a private temporary folder as m.obj,
+// m.mtl and t.png, so an OBJ line `mtllib m.mtl` loads the MTL part and its
+// `map_Kd t.png` the texture (any other name is missing, or refused when it
+// leaves the folder).
 //
 // Allowed outcomes: shadelab::InputError from load_obj; UsageError from
 // framing a model that cannot be framed. Anything else escaping is a bug,
@@ -41,6 +43,7 @@ void remove_temp_dir() {
   if (g_dir.empty()) return;
   ::unlink((g_dir + "/m.obj").c_str());
   ::unlink((g_dir + "/m.mtl").c_str());
+  ::unlink((g_dir + "/t.png").c_str());
   ::rmdir(g_dir.c_str());
 }
 
@@ -58,14 +61,21 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace shadelab;
   const std::string_view in(reinterpret_cast<const char*>(data), size);
-  constexpr std::string_view kSep = "\n%%MTL%%\n";
+  constexpr std::string_view kSep = "\n%%MTL%%\n", kPngSep = "\n%%PNG%%\n";
   const std::size_t sep = in.find(kSep);
-  const std::string obj = g_dir + "/m.obj", mtl = g_dir + "/m.mtl";
+  const std::size_t png_sep = sep == std::string_view::npos ? sep : in.find(kPngSep, sep + kSep.size());
+  const std::string obj = g_dir + "/m.obj", mtl = g_dir + "/m.mtl", png = g_dir + "/t.png";
   write_file(obj, in.substr(0, sep));
   if (sep != std::string_view::npos) {
-    write_file(mtl, in.substr(sep + kSep.size()));
+    const std::size_t mtl_begin = sep + kSep.size();
+    write_file(mtl, in.substr(mtl_begin, png_sep == std::string_view::npos ? png_sep : png_sep - mtl_begin));
   } else {
     ::unlink(mtl.c_str());
+  }
+  if (png_sep != std::string_view::npos) {
+    write_file(png, in.substr(png_sep + kPngSep.size()));
+  } else {
+    ::unlink(png.c_str());
   }
 
   ObjLoadOptions options;

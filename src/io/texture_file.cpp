@@ -72,13 +72,25 @@ Texture load_texture_file(const std::string& path, const Limits& limits, std::ui
   const std::vector<unsigned char> data = read_file(path, limits.max_file_bytes);
   if (data.size() > static_cast<std::size_t>(INT32_MAX)) throw InputError(path, 0, "texture file is too large");
   const int n = static_cast<int>(data.size());
+  const auto too_large = [&](std::uint64_t w, std::uint64_t h) {
+    return InputError(path, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) + ", over the limit of " +
+                                   std::to_string(limits.max_image_side) + " per side (raise it with --max-size)");
+  };
+  // A PNG's size is read from its header first: stb_image refuses sides
+  // above STBI_MAX_DIMENSIONS as an "unknown image type", which would hide
+  // what is wrong.
+  if (const std::uint64_t side = static_cast<std::uint64_t>(limits.max_image_side);
+      data.size() >= 24 && std::memcmp(data.data(), "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(data.data() + 12, "IHDR", 4) == 0) {
+    const auto be32 = [&](std::size_t at) {
+      return std::uint64_t{data[at]} << 24 | std::uint64_t{data[at + 1]} << 16 | std::uint64_t{data[at + 2]} << 8 | data[at + 3];
+    };
+    if (be32(16) > side || be32(20) > side) throw too_large(be32(16), be32(20));
+  }
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data.data(), n, &w, &h, &channels))
     throw InputError(path, 0, std::string("not a PNG or JPEG texture (") + stbi_failure_reason() + ")");
   if (w < 1 || h < 1 || w > limits.max_image_side || h > limits.max_image_side)
-    throw InputError(path, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  ", over the limit of " + std::to_string(limits.max_image_side) +
-                                  " per side (raise it with --max-size)");
+    throw too_large(static_cast<std::uint64_t>(std::max(w, 0)), static_cast<std::uint64_t>(std::max(h, 0)));
   const std::uint64_t bytes = texture_bytes(w, h);
   if (bytes > limits.max_memory_bytes || bytes_in_use > limits.max_memory_bytes - bytes) {
     const std::string others =

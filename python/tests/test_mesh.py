@@ -136,8 +136,9 @@ def test_uvs_round_trip_through_obj_files(cli, tmp_path):
     path = tmp_path / "plane_uv.obj"
     m.write_obj(str(path))
     loaded = shadelab.load_obj(str(path))
-    same_mesh(m, loaded)
-    assert np.array_equal(m.uvs[m.indices], loaded.uvs[loaded.indices])
+    # corner by corner: the loader renumbers vertices in order of use
+    for name in ("positions", "normals", "uvs"):
+        assert np.array_equal(getattr(m, name)[m.indices], getattr(loaded, name)[loaded.indices]), name
     # the CLI's gen writes the same texture coordinates, and its checker MTL and PNG
     obj = tmp_path / "torus_checker.obj"
     run(cli, "gen", "torus", "--major-segments", 8, "--minor-segments", 4, "--checker", 4, "-o", obj)

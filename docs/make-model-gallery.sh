@@ -24,6 +24,16 @@ mkdir -p "$OUT"
   echo "renders must meet are asserted by \`ModelDefaults.SharedModelsLookRightWithNoFlags\`."
   echo "Below a render, the warnings the command prints, if any."
   echo
+  echo "One measure is missed, and reported by that test as a known miss: the sports"
+  echo "car's mean luminance is 0.081 against the floor of 0.12. Its paint is dark blue"
+  echo "in the file (\`Kd 0.01 0.1 0.3\`, luminance 0.095 even fully lit), its windows are"
+  echo "\`WindowGlassMat\` (\`Kd 0\`, \`Ks 0.1\`, \`d 1\`: opaque black glass, as three.js's"
+  echo "MTLLoader shows it too), and images are written linear (no sRGB encoding), so no"
+  echo "faithful mapping of its colours gets there; viewers that show it brighter encode"
+  echo "their output as sRGB. The geometry, normals, framing and lights are not the cause:"
+  echo "with \`--kd 0.5,0.5,0.5\` the same render has mean luminance 0.42 and 0.1 % black"
+  echo "pixels, and \`--two-sided on\` changes nothing (0.081)."
+  echo
 } > "$MD"
 for obj in $(find "$SHARED" -name '*.obj' | sort); do
   folder=$(basename "$(dirname "$obj")")
@@ -34,6 +44,37 @@ for obj in $(find "$SHARED" -name '*.obj' | sort); do
     echo "## $folder / $name.obj"
     echo
     echo "![$folder $name]($(echo "$png" | sed 's|^docs/||'))"
+    echo
+    if [ -n "$warnings" ]; then
+      echo '```'
+      echo "$warnings"
+      echo '```'
+      echo
+    fi
+  } >> "$MD"
+done
+# The textured examples the project generates (models/*.obj with an MTL
+# beside them: gen --checker), the same way; the shared models' own texture
+# files are absent on purpose. ModelDefaults.GeneratedTexturedModelsLookRightWithNoFlags
+# asserts the same measures on them.
+{
+  echo "# Generated textured examples with no flags"
+  echo
+  echo "Made by \`shadelab gen ... --checker N\` (the command is each OBJ's first line): texture"
+  echo "coordinates, an MTL with \`map_Kd\` and a checker PNG. Rendered as above."
+  echo
+} >> "$MD"
+for obj in $(find models -name '*.obj' | sort); do
+  [ -f "${obj%.obj}.mtl" ] || continue
+  name=$(basename "$obj" .obj)
+  png="$OUT/generated_${name}.png"
+  warnings=$("$S" render "$obj" --size 400x300 -o "$png" 2>&1 >/dev/null || true)
+  {
+    echo "## models / $name.obj"
+    echo
+    echo "\`$(head -1 "$obj" | sed 's|^# ||')\`"
+    echo
+    echo "![$name]($(echo "$png" | sed 's|^docs/||'))"
     echo
     if [ -n "$warnings" ]; then
       echo '```'

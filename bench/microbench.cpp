@@ -13,6 +13,7 @@
 
 #include "bench_scene.h"
 #include "illumination/lights.h"
+#include "pipeline/binner.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
 #include "pipeline/triangle_setup.h"
@@ -35,6 +36,7 @@ struct Prepared {
   VertexBuffers vb;
   TileGrid grid;
   std::vector<SetupChunk> chunks;
+  std::vector<TileBins> bins;
   std::uint32_t chunk_count = 0;
 
   explicit Prepared(int segments) : scene(bench::issue5_scene(segments, segments)) {
@@ -47,19 +49,22 @@ struct Prepared {
     const Viewport vp(kW, kH);
     vin.emplace(VertexStageInput{&scene.mesh, scene.model,
                            scene.camera.projection(static_cast<float>(kW) / kH) * scene.camera.view(), vp,
-                           Shading::phong, &env, &materials, find_illumination_model("blinn-phong")->shade});
+                           &shading_mode(Shading::phong), &env, &materials, find_illumination_model("blinn-phong")->shade});
     run_vertex_stage(*vin, vb);
     grid.tile = 128, grid.tiles_x = (kW + 127) / 128, grid.tiles_y = (kH + 127) / 128;
     const auto n = static_cast<std::uint32_t>(scene.mesh.triangles.size());
     chunk_count = (n + kChunkTriangles - 1) / kChunkTriangles;
     chunks.resize(chunk_count);
+    bins.resize(chunk_count);
     const SetupInput sin = setup_input();
-    for (std::uint32_t c = 0; c < chunk_count; ++c)
+    for (std::uint32_t c = 0; c < chunk_count; ++c) {
       setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), chunks[c]);
+      bin_chunk(chunks[c], grid, bins[c]);
+    }
   }
   SetupInput setup_input() const {
-    return SetupInput{&scene.mesh, &vb, Viewport(kW, kH), grid, false, Shading::phong, nullptr, &env, &materials,
-                      vin->shade};
+    return SetupInput{&scene.mesh, &vb, Viewport(kW, kH), false, &shading_mode(Shading::phong), nullptr, &env,
+                      &materials, vin->shade};
   }
 };
 
@@ -96,9 +101,12 @@ void BM_SetupAndBin(benchmark::State& state) {
   const SetupInput sin = p.setup_input();
   const auto n = static_cast<std::uint32_t>(p.scene.mesh.triangles.size());
   std::vector<SetupChunk> chunks(p.chunk_count);
+  std::vector<TileBins> bins(p.chunk_count);
   for (auto _ : state) {
-    for (std::uint32_t c = 0; c < p.chunk_count; ++c)
+    for (std::uint32_t c = 0; c < p.chunk_count; ++c) {
       setup_chunk(sin, c * kChunkTriangles, std::min(n, (c + 1) * kChunkTriangles), chunks[c]);
+      bin_chunk(chunks[c], p.grid, bins[c]);
+    }
     benchmark::DoNotOptimize(chunks.data());
   }
   state.SetItemsProcessed(state.iterations() * n);
@@ -116,7 +124,7 @@ void BM_RasterAllTiles(benchmark::State& state) {
       const int ts = p.grid.tile, x0 = (t % p.grid.tiles_x) * ts, y0 = (t / p.grid.tiles_x) * ts;
       tile.reset(x0, y0, std::min(ts, kW - x0), std::min(ts, kH - y0), ts);
       tile.fragments = 0;
-      rasterize_tile(p.chunks, p.chunk_count, t, tile, true);
+      rasterize_tile(p.chunks, p.bins, p.chunk_count, t, tile, true);
       fragments += tile.fragments;
     }
   }

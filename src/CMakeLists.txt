@@ -57,6 +57,8 @@ add_library(shadelab_core
   pipeline/vertex_stage.cpp
   pipeline/clipper.cpp
   pipeline/triangle_setup.cpp
+  pipeline/binner.cpp
+  pipeline/shading_mode.cpp
   pipeline/rasterizer.cpp
   pipeline/resolve.cpp
   pipeline/renderer.cpp

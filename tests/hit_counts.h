@@ -20,10 +20,9 @@ namespace shadelab::testing {
 inline std::vector<int> hit_counts(const Mesh& mesh, int w, int h, glm::mat4 clip_from_object = glm::mat4(1.0f)) {
   VertexBuffers vb;
   const Viewport vp(w, h);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), clip_from_object, vp, Shading::mask, nullptr, nullptr, nullptr};
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), clip_from_object, vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
   run_vertex_stage(vin, vb);
-  TileGrid grid{std::max(w, h), 1, 1};
-  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+  SetupInput sin{&mesh, &vb, vp, false, &shading_mode(Shading::mask), nullptr, nullptr, nullptr, nullptr};
   SetupChunk chunk;
   setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), chunk);
   std::vector<int> hits(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);

@@ -228,12 +228,14 @@ TEST(HierarchicalDepth, TileLoopMatchesThePerPixelPathForWidePieces) {
   const int W = 1500, H = 1000;
   VertexBuffers vb;
   const Viewport vp(W, H);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, Shading::mask, nullptr, nullptr, nullptr};
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
   run_vertex_stage(vin, vb);
   TileGrid grid{std::max(W, H), 1, 1};
-  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+  SetupInput sin{&mesh, &vb, vp, false, &shading_mode(Shading::mask), nullptr, nullptr, nullptr, nullptr};
   std::vector<SetupChunk> chunks(1);
   setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), chunks[0]);
+  std::vector<TileBins> bins(1);
+  bin_chunk(chunks[0], grid, bins[0]);
   int wide = 0;
   for (const TriSetup& t : chunks[0].tris) wide += t.wide;
   ASSERT_GT(wide, 10) << "the test needs pieces beyond 32 bits";
@@ -244,7 +246,7 @@ TEST(HierarchicalDepth, TileLoopMatchesThePerPixelPathForWidePieces) {
       b.reset(0, 0, W, H, std::max(W, H));
       b.hierarchical = hierarchical;
       for (std::uint32_t i = 0; i < chunks[0].tris.size(); ++i) rasterize(chunks[0].tris[i], a, piece_id(0, i), persp);
-      rasterize_tile(chunks, 1, 0, b, persp);
+      rasterize_tile(chunks, bins, 1, 0, b, persp);
       const std::size_t n = static_cast<std::size_t>(W) * H;
       EXPECT_EQ(a.fragments, b.fragments);
       EXPECT_EQ(0, std::memcmp(a.depth.data(), b.depth.data(), n * sizeof(float))) << "depth";

@@ -106,7 +106,7 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
 
   VertexBuffers vb;
   const Viewport vp(w, h);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, Shading::mask, nullptr, nullptr, nullptr};
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
   run_vertex_stage(vin, vb);
   const KernelIsa saved = kernel_isa();
   std::size_t checked_lanes = 0, checked_scalar = 0;
@@ -123,8 +123,7 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
       if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa())) continue;
       set_kernel_isa(isa);
       SCOPED_TRACE(std::string(kernel_isa_name(isa)) + (cull ? " cull" : "") + (stream ? " streaming" : ""));
-      TileGrid grid{64, (w + 63) / 64, (h + 63) / 64};
-      SetupInput sin{&mesh, &vb, vp, grid, cull, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+      SetupInput sin{&mesh, &vb, vp, cull, &shading_mode(Shading::mask), nullptr, nullptr, nullptr, nullptr};
       sin.stream_records = stream;
       SetupChunk chunk;
       std::vector<bool> seen(mesh.triangles.size(), false);

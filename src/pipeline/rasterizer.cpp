@@ -432,8 +432,8 @@ template <int L, bool Persp, bool Wide>
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
 template <int L, bool Persp>
-[[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count,
-                                                    int tile_index, TileBuffers& tile) {
+[[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins,
+                                                    std::uint32_t chunk_count, int tile_index, TileBuffers& tile) {
   std::uint64_t fragments = 0;
   const std::size_t ti = static_cast<std::size_t>(tile_index);
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
@@ -444,9 +444,10 @@ template <int L, bool Persp>
     constexpr std::uint32_t kFlushPieces = 4096;
     std::uint32_t since_flush = 0;
     const SetupChunk& ch = chunks[c];
-    const std::uint32_t begin = ch.offsets[ti], end = ch.offsets[ti + 1];
+    const TileBins& bin = bins[c];
+    const std::uint32_t begin = bin.offsets[ti], end = bin.offsets[ti + 1];
     const TriSetup* tris = ch.tris.data();
-    const std::uint32_t* items = ch.items.data();
+    const std::uint32_t* items = bin.items.data();
     for (std::uint32_t k = begin; k < end; ++k) {
       // The records of one tile are scattered through the chunk's array:
       // ask for one a few pieces ahead (its first touch was the hottest
@@ -485,22 +486,22 @@ template <int L, bool Persp>
   tile.fragments += fragments;
 }
 
-using TileFn = void (*)(const std::vector<SetupChunk>&, std::uint32_t, int, TileBuffers&);
+using TileFn = void (*)(const std::vector<SetupChunk>&, const std::vector<TileBins>&, std::uint32_t, int, TileBuffers&);
 
 template <bool Persp>
-void raster_tile_baseline(const std::vector<SetupChunk>& c, std::uint32_t n, int t, TileBuffers& tile) {
-  raster_tile_body<4, Persp>(c, n, t, tile);
+void raster_tile_baseline(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t, TileBuffers& tile) {
+  raster_tile_body<4, Persp>(c, b, n, t, tile);
 }
 #if SHADELAB_ISA_DISPATCH
 template <bool Persp>
-[[SHADELAB_TARGET_AVX2]] void raster_tile_avx2(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+[[SHADELAB_TARGET_AVX2]] void raster_tile_avx2(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t,
                                                TileBuffers& tile) {
-  raster_tile_body<8, Persp>(c, n, t, tile);
+  raster_tile_body<8, Persp>(c, b, n, t, tile);
 }
 template <bool Persp>
-[[SHADELAB_TARGET_AVX512]] void raster_tile_avx512(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+[[SHADELAB_TARGET_AVX512]] void raster_tile_avx512(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t,
                                                    TileBuffers& tile) {
-  raster_tile_body<8, Persp>(c, n, t, tile);
+  raster_tile_body<8, Persp>(c, b, n, t, tile);
 }
 #endif
 
@@ -526,9 +527,9 @@ void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool pers
     tile.fragments += raster_narrow_count<4, false>(t, tile, id, s);
 }
 
-void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index, TileBuffers& tile,
-                    bool perspective_correct) {
-  (perspective_correct ? pick<true>() : pick<false>())(chunks, chunk_count, tile_index, tile);
+void rasterize_tile(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins, std::uint32_t chunk_count,
+                    int tile_index, TileBuffers& tile, bool perspective_correct) {
+  (perspective_correct ? pick<true>() : pick<false>())(chunks, bins, chunk_count, tile_index, tile);
 }
 
 }  // namespace shadelab

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pipeline/binner.h"
 #include "pipeline/triangle_setup.h"
 
 namespace shadelab {
@@ -54,9 +55,10 @@ inline constexpr int kBlockedMinPixels = 256;
 // is what the visibility buffer records for it.
 void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id = 1, bool perspective_correct = true);
 
-// Rasterizes every piece binned to tile `tile_index`, chunk by chunk in input
-// order, with the widest instruction set the CPU has (same result for all).
-void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index,
-                    TileBuffers& tile, bool perspective_correct);
+// Rasterizes every piece binned to tile `tile_index` (bins[c] holds chunk
+// c's bins), chunk by chunk in input order, with the widest instruction set
+// the CPU has (same result for all).
+void rasterize_tile(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins, std::uint32_t chunk_count,
+                    int tile_index, TileBuffers& tile, bool perspective_correct);
 
 }  // namespace shadelab

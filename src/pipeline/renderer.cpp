@@ -13,8 +13,10 @@
 #include <glm/matrix.hpp>
 
 #include "illumination/lights.h"
+#include "pipeline/binner.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
+#include "pipeline/shading_mode.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
 #include "shadelab/error.h"
@@ -65,6 +67,7 @@ struct Renderer::Impl {
   Frame frame;
   VertexBuffers vertices;
   std::vector<SetupChunk> chunks;
+  std::vector<TileBins> bins;  // bins[c]: chunk c's pieces sorted into tiles
   std::vector<glm::vec3> flat_colors;
   std::vector<TileBuffers> tiles;  // one per thread
   std::vector<ResolveScratch> scratch;  // one per thread
@@ -99,12 +102,14 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   auto t0 = Clock::now();
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const bool two_sided = settings.two_sided != TwoSided::off;
+  const ShadingMode& mode = shading_mode(settings.shading, two_sided);
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       settings.shading, &env, &materials, model->shade, two_sided, threads};
+                       &mode, &env, &materials, model->shade, threads};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
-  // 2-3. clipping, setup and binning, in chunks of input triangles
+  // 2-3. clipping, setup and binning, in chunks of input triangles (each
+  // chunk binned by the thread that set it up, while its records are in cache)
   t0 = Clock::now();
   TileGrid grid;
   grid.tile = settings.tile_size;
@@ -114,14 +119,15 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   const std::uint32_t chunk_count = (tri_count + kChunkTriangles - 1) / kChunkTriangles;
   if (chunk_count > 65535) throw std::invalid_argument("too many triangles");
   if (chunks.size() < chunk_count) chunks.resize(chunk_count);
-  if (settings.shading == Shading::flat) flat_colors.resize(tri_count);
-  SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
-                 flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
+  if (bins.size() < chunk_count) bins.resize(chunk_count);
+  if (mode.face) flat_colors.resize(tri_count);
+  SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
                  settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
     setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[static_cast<std::size_t>(c)]);
+    bin_chunk(chunks[static_cast<std::size_t>(c)], grid, bins[static_cast<std::size_t>(c)]);
   }
   stats.ms_setup = ms_since(t0);
 
@@ -131,7 +137,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (scratch.size() < static_cast<std::size_t>(threads)) scratch.resize(static_cast<std::size_t>(threads));
   chunk_refs.resize(chunk_count);
   for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
-  ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
+  ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), &mode, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
                    chunk_refs.data(), two_sided};
   std::uint64_t fragments = 0, visible = 0;
@@ -145,7 +151,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     const int tw = std::min(grid.tile, settings.width - x0), th = std::min(grid.tile, settings.height - y0);
     bool empty = true;  // no piece binned here: skip the tile buffers altogether
     for (std::uint32_t c = 0; c < chunk_count && empty; ++c)
-      empty = chunks[c].offsets[static_cast<std::size_t>(t)] == chunks[c].offsets[static_cast<std::size_t>(t) + 1];
+      empty = bins[c].empty(t);
     if (empty) {
       const auto e0 = Clock::now();
       resolve_empty_tile(rin, x0, y0, tw, th, frame);
@@ -160,7 +166,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     tile.tested = 0;
     tile.tested_limit = settings.max_fragments - spent;
     tile.hierarchical = settings.hierarchical_depth;
-    rasterize_tile(chunks, chunk_count, t, tile, settings.perspective_correct);
+    rasterize_tile(chunks, bins, chunk_count, t, tile, settings.perspective_correct);
     if (tested.fetch_add(tile.tested, std::memory_order_relaxed) + tile.tested > settings.max_fragments) continue;
     const auto r1 = Clock::now();
     visible += resolve_tile(rin, tile, frame, scratch[static_cast<std::size_t>(omp_get_thread_num())]);

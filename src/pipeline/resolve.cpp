@@ -240,18 +240,23 @@ glm::vec3 face_normal(const ResolveInput& in, const PieceRef& t) {
   return safe_normalize(glm::cross(pos(idx.y) - pos(idx.x), pos(idx.z) - pos(idx.x)));
 }
 
-struct Resolver {
+}  // namespace
+
+// One tile's visible pixels and where their values come from: what a resolve
+// hook works on.
+struct ResolveTile {
   const ResolveInput& in;
   glm::vec3* out;             // the tile's colors (row r at r * tile.w), copied to the frame after
   const std::uint32_t* tidx;  // visible pixels, index in the tile
   std::size_t count;
   PixelSource src;
 
-  void flat_or_mask() const {
-    for (std::size_t j = 0; j < count; ++j) {
-      const glm::vec3 c = in.shading == Shading::mask ? glm::vec3(1.0f) : in.flat_colors[src.piece(tidx[j]).tri];
-      out[tidx[j]] = c;
-    }
+  void mask() const {
+    for (std::size_t j = 0; j < count; ++j) out[tidx[j]] = glm::vec3(1.0f);
+  }
+
+  void flat() const {
+    for (std::size_t j = 0; j < count; ++j) out[tidx[j]] = in.flat_colors[src.piece(tidx[j]).tri];
   }
 
   // Two-sided: each vertex has its front color and then its back color; the
@@ -320,6 +325,14 @@ struct Resolver {
     }
   }
 };
+
+void resolve_mask(const ResolveTile& tile) { tile.mask(); }
+void resolve_flat(const ResolveTile& tile) { tile.flat(); }
+void resolve_gouraud(const ResolveTile& tile) { tile.gouraud(); }
+void resolve_gouraud_two_sided(const ResolveTile& tile) { tile.gouraud_two_sided(); }
+void resolve_phong(const ResolveTile& tile) { tile.phong(); }
+
+namespace {
 
 // Frame rows are written with streaming (non-temporal) stores where the
 // row's alignment allows: no pixel is read again in this frame, and plain
@@ -395,7 +408,7 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
     scratch.tile_index.resize(n);
     scratch.color.resize(n);
   }
-  const bool interpolates = in.shading == Shading::gouraud || in.shading == Shading::phong;
+  const bool interpolates = in.mode->interpolates;
   const BaryRowFn bary_row = pick_bary_row();
   std::uint32_t* tidx = scratch.tile_index.data();
   glm::vec3* tcol = scratch.color.data();
@@ -424,13 +437,7 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   // Pass 2: the visible pixels only, into the tile's colors.
   const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, tile.w0.data(), tile.w1.data(),
                         tile.w2.data(), in.vb->varyings.data()};
-  const Resolver r{in, tcol, tidx, count, src};
-  switch (in.shading) {
-    case Shading::mask:
-    case Shading::flat: r.flat_or_mask(); break;
-    case Shading::gouraud: in.two_sided ? r.gouraud_two_sided() : r.gouraud(); break;
-    case Shading::phong: r.phong(); break;
-  }
+  in.mode->resolve(ResolveTile{in, tcol, tidx, count, src});
   // Pass 3: depth, coverage and colors to the frame, row by row.
   for (int ty = 0; ty < tile.h; ++ty) {
     const std::size_t row = static_cast<std::size_t>(ty) * w;

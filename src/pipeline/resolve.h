@@ -1,6 +1,7 @@
 // Stage 5: each visible pixel of a tile, once. Compute the perspective-
 // correct barycentrics of the pixel center in its visible piece, interpolate
-// the varyings, and produce the color for the shading mode:
+// the varyings, and produce the color with the shading mode's resolve hook
+// (see shading_mode.h):
 //   mask    white
 //   flat    the triangle's color (lit once at setup)
 //   gouraud the interpolated vertex colors
@@ -26,7 +27,7 @@ struct ResolveInput {
   const VertexBuffers* vb;
   const std::vector<SetupChunk>* chunks;
   const glm::vec3* flat_colors;
-  Shading shading;
+  const ShadingMode* mode;
   glm::vec3 background;
   bool perspective_correct;
   bool renormalize;
@@ -48,6 +49,13 @@ struct alignas(64) ResolveScratch {
 // straight to the frame (no tile buffers to clear, nothing to rasterize).
 // Most tiles of a typical frame are empty; this is the frame-write floor.
 void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Frame& frame);
+
+// The resolve hooks of the shading modes (see shading_mode.h).
+void resolve_mask(const ResolveTile& tile);
+void resolve_flat(const ResolveTile& tile);
+void resolve_gouraud(const ResolveTile& tile);
+void resolve_gouraud_two_sided(const ResolveTile& tile);
+void resolve_phong(const ResolveTile& tile);
 
 // Returns the number of visible pixels.
 // Turns the tile's barycentric numerators into weights in place.

@@ -197,23 +197,24 @@ struct Emitter {
   }
 };
 
-// Flat mode: the model evaluated once per triangle at its centroid with the
-// true (geometric) face normal, batched by material.
-struct FlatShader {
+// Modes with a face hook (flat): each emitted triangle's centroid and true
+// (geometric) face normal, batched by material for the hook.
+struct FaceBatcher {
   const SetupInput& in;
   ShadeBatch batch;  // filled up to n (not zeroed: 9 KB a chunk for nothing)
   std::uint32_t tris[kShadeBatch];
   std::uint32_t material = 0;
   int n = 0;
 
-  explicit FlatShader(const SetupInput& input) : in(input) {}
+  explicit FaceBatcher(const SetupInput& input) : in(input) {}
 
   void add(std::uint32_t tri, const glm::uvec3& idx, std::uint32_t mat, bool back) {
     if (n == kShadeBatch || (n > 0 && mat != material)) flush();
     material = mat;
-    const float* va = &in.vb->varyings[idx.x * kFlatVaryings];
-    const float* vb = &in.vb->varyings[idx.y * kFlatVaryings];
-    const float* vc = &in.vb->varyings[idx.z * kFlatVaryings];
+    const std::size_t stride = static_cast<std::size_t>(in.vb->stride), p = static_cast<std::size_t>(in.mode->varyings.position);
+    const float* va = &in.vb->varyings[idx.x * stride + p];
+    const float* vb = &in.vb->varyings[idx.y * stride + p];
+    const float* vc = &in.vb->varyings[idx.z * stride + p];
     const glm::vec3 a(va[0], va[1], va[2]), b(vb[0], vb[1], vb[2]), c(vc[0], vc[1], vc[2]);
     const glm::vec3 centroid = (a + b + c) / 3.0f;
     glm::vec3 normal = safe_normalize(glm::cross(b - a, c - a));  // CCW winding faces outward
@@ -224,72 +225,10 @@ struct FlatShader {
   }
   void flush() {
     if (n == 0) return;
-    const std::size_t mi = material < in.materials->size() ? material : 0;
-    in.shade(*in.env, (*in.materials)[mi], batch, n);
-    for (int k = 0; k < n; ++k) in.flat_colors[tris[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
+    in.mode->face(in, batch, tris, material, n);
     n = 0;
   }
 };
-
-// Does triangle t miss every pixel center of the tile rectangle? Used only
-// for triangles spanning several tiles, so big triangles are not binned into
-// tiles their bounding box overlaps but they do not.
-bool misses_rect(const TriSetup& t, int px0, int py0, int px1, int py1) {
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-    const std::int64_t dx = t.X[k2] - t.X[k1], dy = t.Y[k2] - t.Y[k1];
-    // E_k increases with y when dx > 0 and with x when dy < 0: test the corner maximizing it.
-    const std::int64_t x = (dy < 0 ? px1 : px0) * std::int64_t{kSubpixel} + kHalfPixel;
-    const std::int64_t y = (dx > 0 ? py1 : py0) * std::int64_t{kSubpixel} + kHalfPixel;
-    const std::int64_t e = edge_value(t, k, x, y);
-    if (e < 0 || (e == 0 && !((t.top_left >> k) & 1u))) return true;
-  }
-  return false;
-}
-
-void bin(const SetupInput& in, SetupChunk& out) {
-  const TileGrid& g = in.grid;
-  const std::size_t tiles = static_cast<std::size_t>(g.count());
-  out.offsets.assign(tiles + 1, 0);
-  out.tile_of_item.clear();
-  out.unsorted.clear();
-  std::uint32_t* counts = out.offsets.data() + 1;
-  // Tile of a pixel coordinate: a shift for power-of-two tiles.
-  const bool pow2 = (g.tile & (g.tile - 1)) == 0;
-  int shift = 0;
-  while ((1 << shift) < g.tile) ++shift;
-  const auto tile_of = [&](int p) { return pow2 ? p >> shift : p / g.tile; };
-  const std::uint32_t n = static_cast<std::uint32_t>(out.tris.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const TriSetup& t = out.tris[i];
-    const int tx0 = tile_of(t.x0), tx1 = tile_of(t.x1), ty0 = tile_of(t.y0), ty1 = tile_of(t.y1);
-    if (tx0 == tx1 && ty0 == ty1) {  // the common case: one tile
-      const std::uint32_t tile = static_cast<std::uint32_t>(ty0 * g.tiles_x + tx0);
-      out.tile_of_item.push_back(tile);
-      out.unsorted.push_back(i);
-      ++counts[tile];
-      continue;
-    }
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) {
-        const int px0 = std::max<int>(tx * g.tile, t.x0), px1 = std::min<int>(tx * g.tile + g.tile - 1, t.x1);
-        const int py0 = std::max<int>(ty * g.tile, t.y0), py1 = std::min<int>(ty * g.tile + g.tile - 1, t.y1);
-        if (misses_rect(t, px0, py0, px1, py1)) continue;
-        const std::uint32_t tile = static_cast<std::uint32_t>(ty * g.tiles_x + tx);
-        out.tile_of_item.push_back(tile);
-        out.unsorted.push_back(i);
-        ++counts[tile];
-      }
-  }
-  for (std::size_t k = 1; k <= tiles; ++k) out.offsets[k] += out.offsets[k - 1];
-  // Counting sort by tile; stable, so each tile keeps the input order (the
-  // order the depth test needs for equal depths).
-  out.items.resize(out.unsorted.size());
-  std::vector<std::uint32_t>& cursor = out.cursor;
-  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
-  const std::size_t m = out.unsorted.size();
-  for (std::size_t k = 0; k < m; ++k) out.items[cursor[out.tile_of_item[k]]++] = out.unsorted[k];
-}
 
 // The front end of setup for L triangles at a time, in vector lanes: the
 // tests that reject most triangles of a dense mesh (box between pixel
@@ -450,8 +389,8 @@ template <int L>
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
   Emitter emitter{in, out, used, stream};
-  FlatShader flat(in);
-  const bool is_flat = in.shading == Shading::flat;
+  FaceBatcher faces(in);
+  const bool per_face = in.mode->face != nullptr;
   FrontEnd<L> fe;
   std::uint8_t kind[L];  // 0 skip, 1 no clipping needed, 2 clip
   glm::uvec3 idx[L];
@@ -527,18 +466,17 @@ template <int L>
           emitted |= emitter.emit(s, original, t, rows);
         }
       }
-      if (emitted && is_flat)
-        flat.add(t, v, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[v.x], two_sided && out.back.back());
+      if (emitted && per_face)
+        faces.add(t, v, mesh.vertex_material.empty() ? 0u : mesh.vertex_material[v.x], two_sided && out.back.back());
     }
   }
-  flat.flush();
+  faces.flush();
   if (stream) {
     out.tris.resize(used);
 #if defined(__SSE2__)
     _mm_sfence();  // streaming stores are weakly ordered: complete them before other threads read the records
 #endif
   }
-  bin(in, out);
 }
 
 using SetupFn = void (*)(const SetupInput&, std::uint32_t, std::uint32_t, SetupChunk&);
@@ -557,6 +495,12 @@ void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, Setu
 SetupFn pick_setup() { return SHADELAB_PICK_KERNEL(setup_baseline, setup_avx2, setup_avx512); }
 
 }  // namespace
+
+void face_light(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tris, std::uint32_t material, int n) {
+  const std::size_t mi = material < in.materials->size() ? material : 0;
+  in.shade(*in.env, (*in.materials)[mi], batch, n);
+  for (int k = 0; k < n; ++k) in.flat_colors[tris[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
+}
 
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out) {
   pick_setup()(in, tri_begin, tri_end, out);

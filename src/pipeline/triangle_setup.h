@@ -1,6 +1,7 @@
 // Stage 3: per triangle, everything the rasterizer and the resolve stage
 // need, computed once: snapped vertices, bounding box, depth plane,
-// perspective weights; then binning into screen tiles.
+// perspective weights; flat mode's color per triangle (the mode's face
+// hook). Binning into tiles is the next stage (binner.h).
 //
 // Edge functions (Pineda, "A parallel algorithm for polygon rasterization",
 // SIGGRAPH 1988), in 24.8 fixed point so that every test is exact:
@@ -59,26 +60,13 @@ struct ClipRemap {
   glm::vec3 bary[3];
 };
 
-struct TileGrid {
-  int tile = 64;
-  int tiles_x = 0, tiles_y = 0;
-  int count() const { return tiles_x * tiles_y; }
-};
-
-// The output of setting up one contiguous range of input triangles. Bins are
-// stored as compressed rows: tile t's pieces are items[offsets[t] .. offsets[t+1]).
-// A piece is named across chunks by piece_id(chunk, index): at most
+// The output of setting up one contiguous range of input triangles. A piece is named across chunks by piece_id(chunk, index): at most
 // kChunkTriangles * 7 pieces per chunk (a triangle clipped to a 9-gon gives 7).
 struct alignas(64) SetupChunk {  // threads fill neighbouring chunks: keep them on separate cache lines
   std::vector<TriSetup> tris;
   std::vector<PieceRef> refs;  // refs[i] belongs to tris[i]
   std::vector<ClipRemap> remaps;
   std::vector<std::uint8_t> back;  // two-sided lighting only: back[i] = 1 if piece i is lit with -n
-  std::vector<std::uint32_t> offsets;
-  std::vector<std::uint32_t> items;
-  std::vector<std::uint32_t> tile_of_item;  // scratch for binning
-  std::vector<std::uint32_t> unsorted;      // scratch for binning
-  std::vector<std::uint32_t> cursor;        // scratch for binning
   std::uint64_t clipped = 0;
 };
 
@@ -92,10 +80,9 @@ struct SetupInput {
   const Mesh* mesh;
   const VertexBuffers* vb;
   Viewport viewport;
-  TileGrid grid;
   bool cull_back_faces;
-  // flat mode: one color per input triangle, written here
-  Shading shading;
+  const ShadingMode* mode;
+  // modes with a face hook (flat): one color per input triangle, written here
   glm::vec3* flat_colors;
   const ShadeEnv* env;
   const std::vector<ShadeMaterial>* materials;
@@ -118,6 +105,10 @@ struct SetupInput {
 inline constexpr std::uint32_t kStreamRecordsMaxTriangles = 262144;
 
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out);
+
+// The face hook of flat mode (see shading_mode.h): the model once per
+// triangle at its centroid with the face normal.
+void face_light(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tris, std::uint32_t material, int n);
 
 // E_k at the center of pixel (x0, y0), fill-rule bias included (E - 1 where
 // edge k is not top-left), in wrapping 32-bit arithmetic: exact whenever the

@@ -9,21 +9,13 @@
 
 namespace shadelab {
 
-int varying_stride(Shading shading, bool two_sided) {
-  switch (shading) {
-    case Shading::flat: return static_cast<int>(kFlatVaryings);
-    case Shading::gouraud: return static_cast<int>(two_sided ? kGouraudTwoSidedVaryings : kGouraudVaryings);
-    case Shading::phong: return static_cast<int>(kPhongVaryings);
-    case Shading::mask: return 0;
-  }
-  return 0;
-}
-
 namespace {
 
 // Gouraud (OpenGL 1.x: per-vertex lighting, clamped per vertex): the
 // illumination model on the block's vertices, one call per run of one
-// material, colors to the varyings (r, g, b, 0 per vertex).
+// material, colors to the varyings (r, g, b, 0 per vertex; two-sided: then
+// the color lit with -n, r, g, b, 0).
+template <bool TwoSided>
 void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
   const Mesh& mesh = *in.mesh;
   const auto material = [&](int j) {
@@ -42,14 +34,14 @@ void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatc
       std::copy_n(w.nx + j0, m, run.nx), std::copy_n(w.ny + j0, m, run.ny), std::copy_n(w.nz + j0, m, run.nz);
       b = &run;
     }
-    const std::size_t stride = in.two_sided ? kGouraudTwoSidedVaryings : kGouraudVaryings;
+    constexpr std::size_t stride = TwoSided ? kGouraudTwoSidedVaryings : kGouraudVaryings;
     in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
     for (int j = j0; j < j1; ++j) {
       const int k = b == &w ? j : j - j0;
       float* v = var + static_cast<std::size_t>(j) * stride;
       v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
     }
-    if (in.two_sided) {  // the back side: the same points lit with -n
+    if constexpr (TwoSided) {  // the back side: the same points lit with -n
       for (int k = 0; k < j1 - j0; ++k) b->nx[k] = -b->nx[k], b->ny[k] = -b->ny[k], b->nz[k] = -b->nz[k];  // b == &w only when j0 == 0
       in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
       for (int j = j0; j < j1; ++j) {
@@ -98,8 +90,9 @@ struct VertexBlock {
                                                   const glm::mat3& normal_matrix) {
   const Mesh& mesh = *in.mesh;
   const std::size_t stride = static_cast<std::size_t>(out.stride);
-  const bool world = in.shading != Shading::mask;
-  const bool normals = in.shading == Shading::gouraud || in.shading == Shading::phong;
+  const ShadingMode& mode = *in.mode;
+  const bool world = mode.world;
+  const bool normals = mode.normals;
   VertexBlock blk;
   ShadeBatch& w = blk.world;
   for (std::size_t first = begin; first < end; first += kShadeBatch) {
@@ -136,24 +129,7 @@ struct VertexBlock {
         w.nx[j] = u.x, w.ny[j] = u.y, w.nz[j] = u.z;
       }
     }
-    float* var = out.varyings.data() + first * stride;
-    switch (in.shading) {
-      case Shading::flat:
-        for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
-          float* v = var + j * kFlatVaryings;
-          v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j];
-        }
-        break;
-      case Shading::phong:
-        for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
-          float* v = var + j * kPhongVaryings;
-          v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = w.nx[j], v[4] = w.ny[j], v[5] = w.nz[j];
-          v[6] = 0.0f, v[7] = 0.0f;
-        }
-        break;
-      case Shading::gouraud: light_block(in, first, n, w, var); break;
-      case Shading::mask: break;
-    }
+    if (mode.vertex) mode.vertex(in, first, n, w, out.varyings.data() + first * stride);
   }
 }
 
@@ -178,10 +154,33 @@ TransformFn pick_transform() { return SHADELAB_PICK_KERNEL(transform_baseline, t
 
 }  // namespace
 
+void vertex_positions(const VertexStageInput&, std::size_t, int n, ShadeBatch& w, float* var) {
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    float* v = var + j * kFlatVaryings;
+    v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j];
+  }
+}
+
+void vertex_positions_normals(const VertexStageInput&, std::size_t, int n, ShadeBatch& w, float* var) {
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    float* v = var + j * kPhongVaryings;
+    v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = w.nx[j], v[4] = w.ny[j], v[5] = w.nz[j];
+    v[6] = 0.0f, v[7] = 0.0f;
+  }
+}
+
+void vertex_light(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  light_block<false>(in, first, n, w, var);
+}
+
+void vertex_light_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  light_block<true>(in, first, n, w, var);
+}
+
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   const Mesh& mesh = *in.mesh;
   const std::size_t n = mesh.positions.size();
-  out.stride = varying_stride(in.shading, in.two_sided);
+  out.stride = in.mode->varyings.stride;
   out.screen.resize(n);
   out.outcode.resize(n);
   out.varyings.resize(n * static_cast<std::size_t>(out.stride));

@@ -1,5 +1,6 @@
 // Stage 1: transform every vertex once (object -> world -> clip -> window),
-// and in Gouraud mode evaluate the illumination model at every vertex.
+// then the shading mode's vertex hook writes its varyings (Gouraud evaluates
+// the illumination model at every vertex there).
 #pragma once
 #include <cmath>
 #include <cstddef>
@@ -11,6 +12,7 @@
 
 #include "shadelab/shade_kernel.h"
 #include "pipeline/aligned_vector.h"
+#include "pipeline/shading_mode.h"
 #include "pipeline/viewport.h"
 #include "shadelab/mesh.h"
 #include "shadelab/render.h"
@@ -25,15 +27,11 @@ struct ScreenVertex {
 };
 
 // What the vertex stage produces. `varyings` holds the per-vertex values that
-// later stages interpolate, `stride` floats per vertex:
-//   flat:    world position (3)                  -> centroid and face normal per triangle
-//   gouraud: lit, clamped color (3), 0 (1)        -> interpolated per pixel
-//            two-sided: then the color lit with -n (3), 0 (1); the piece's facing picks one
-//   phong:   world position (3), normal (3), 0 (2) -> interpolated, then shaded per pixel
-//   mask:    nothing
-// The zero padding makes a gouraud vertex one 16-byte and a phong vertex one
-// 32-byte aligned vector: the resolve stage interpolates whole vertices with
-// vector loads instead of gathering each attribute lane by lane.
+// later stages interpolate, `stride` floats per vertex, laid out as the
+// shading mode's table entry says (see shading_mode.h). Gouraud and Phong
+// vertices are padded with zeros to one 16-byte and one 32-byte aligned
+// vector: the resolve stage interpolates whole vertices with vector loads
+// instead of gathering each attribute lane by lane.
 struct VertexBuffers {
   // Clip positions are not stored (16 bytes a vertex, 16 MB of writes at 1M
   // triangles): only triangles that need clipping use them, and
@@ -49,19 +47,18 @@ struct VertexStageInput {
   const Mesh* mesh;
   glm::mat4 model, view_projection;
   Viewport viewport;
-  Shading shading;
+  const ShadingMode* mode;
   const ShadeEnv* env;                        // gouraud only
   const std::vector<ShadeMaterial>* materials;  // gouraud only
   ShadeFn shade;                              // gouraud only
-  bool two_sided = false;                     // gouraud: also the color lit with -n (see TwoSided)
   int threads = 1;                            // OpenMP threads for the stage (the renderer's count)
 };
 
-// Floats per vertex in VertexBuffers::varyings for each mode (see above).
-// Two-sided Gouraud keeps two colors a vertex: lit with n, then with -n.
-inline constexpr std::size_t kFlatVaryings = 3, kGouraudVaryings = 4, kPhongVaryings = 8;
-inline constexpr std::size_t kGouraudTwoSidedVaryings = 2 * kGouraudVaryings;
-int varying_stride(Shading shading, bool two_sided = false);
+// The vertex hooks of the shading modes (see shading_mode.h).
+void vertex_positions(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_positions_normals(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_light(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_light_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
 
 // The clip-space position of vertex i, as the vertex stage computed it
 // (glm's (m0 x + m1 y) + (m2 z + m3 w) with w = 1, like its lane loop).

@@ -22,6 +22,7 @@
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
 #include "shadelab/render.h"
+#include "shadelab/texture.h"
 
 namespace shadelab {
 namespace {
@@ -52,6 +53,9 @@ void validate(const RenderSettings& s, const Scene& scene) {
   if (m.normals.size() != m.positions.size())
     throw std::invalid_argument("mesh has " + std::to_string(m.normals.size()) + " normals for " +
                                 std::to_string(m.positions.size()) + " positions");
+  if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
+    throw std::invalid_argument("mesh has " + std::to_string(m.uvs.size()) + " texture coordinates for " +
+                                std::to_string(m.positions.size()) + " positions");
   if (!m.vertex_material.empty() && m.vertex_material.size() != m.positions.size())
     throw std::invalid_argument("mesh vertex_material size does not match its positions");
   const Camera& c = scene.camera;
@@ -69,6 +73,8 @@ struct Renderer::Impl {
   std::vector<SetupChunk> chunks;
   std::vector<TileBins> bins;  // bins[c]: chunk c's pieces sorted into tiles
   std::vector<glm::vec3> flat_colors;
+  std::vector<glm::vec3> flat_specular;  // textured flat
+  std::vector<MaterialMaps> maps;        // per material, this frame's texture maps
   std::vector<TileBuffers> tiles;  // one per thread
   std::vector<ResolveScratch> scratch;  // one per thread
   std::vector<const PieceRef*> chunk_refs;
@@ -97,14 +103,25 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   materials.clear();
   for (const Material& m : mesh.materials) materials.push_back(fold_terms(m, settings.terms, scene.ambient, *model));
   if (materials.empty()) materials.push_back(fold_terms(Material{}, settings.terms, scene.ambient, *model));
+  // Texture maps apply when asked for, the mesh has UVs and a material has a
+  // map (mask mode has no color to scale); otherwise the frame is untextured.
+  maps.assign(materials.size(), MaterialMaps{});
+  bool textured = false;
+  if (settings.textures && !mesh.uvs.empty() && settings.shading != Shading::mask)
+    for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
+      const Material& m = mesh.materials[i];
+      maps[i].kd = m.map_kd && !m.map_kd->empty() ? m.map_kd.get() : nullptr;
+      maps[i].ks = m.map_ks && !m.map_ks->empty() ? m.map_ks.get() : nullptr;
+      textured |= maps[i].any();
+    }
 
   // 1. vertices
   auto t0 = Clock::now();
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const bool two_sided = settings.two_sided != TwoSided::off;
-  const ShadingMode& mode = shading_mode(settings.shading, two_sided);
+  const ShadingMode& mode = shading_mode(settings.shading, two_sided, textured);
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       &mode, &env, &materials, model->shade, threads};
+                       &mode, &env, &materials, model->shade, threads, maps.data(), model->shade_split};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
@@ -121,8 +138,10 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (chunks.size() < chunk_count) chunks.resize(chunk_count);
   if (bins.size() < chunk_count) bins.resize(chunk_count);
   if (mode.face) flat_colors.resize(tri_count);
-  SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
-                 settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f};
+  if (mode.face && mode.textured) flat_specular.resize(tri_count);
+  SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials,
+                 model->shade, tri_count <= kStreamRecordsMaxTriangles, settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f, flat_specular.data(),
+                 maps.data(), model->shade_split};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
@@ -139,7 +158,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
   ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), &mode, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
-                   chunk_refs.data(), two_sided};
+                   chunk_refs.data(), two_sided, flat_specular.data(), maps.data(), model->shade_split};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
   std::atomic<std::uint64_t> tested{0};  // work done so far, against settings.max_fragments

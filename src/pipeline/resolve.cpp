@@ -13,6 +13,8 @@
 #endif
 #include <type_traits>
 
+#include "shadelab/texture.h"
+
 namespace shadelab {
 namespace {
 
@@ -250,6 +252,78 @@ struct ResolveTile {
   const std::uint32_t* tidx;  // visible pixels, index in the tile
   std::size_t count;
   PixelSource src;
+  int x0, y0, w;              // the tile's first pixel and width (tile index i is pixel (x0 + i % w, y0 + i / w))
+
+  // The material of tile pixel i's piece: a flat attribute of its provoking vertex.
+  std::size_t material(const PieceRef& t) const {
+    const auto& vmat = in.mesh->vertex_material;
+    const std::uint32_t mat = vmat.empty() ? 0u : vmat[t.v[0]];
+    return mat < in.materials->size() ? mat : 0;
+  }
+
+  // T at tile pixel i of piece t whose weights (over t.v) are b0, b1, b2:
+  // the perspective-correct texture coordinate, its screen-space
+  // derivatives from the piece's plane equations, OpenGL's lambda and the
+  // sample (1 where the map is null). With w_k = E_k q_k (E_k the edge
+  // function opposite vertex k, q_k = 1/w_k; q_k = 1 for affine) and
+  // W = sum_k w_k, uv = sum_k w_k uv_k / W, so
+  //   d(uv)/dx = sum_k q_k dE_k/dx (uv_k - uv) / W   (and the same in y).
+  // uv_k are the piece's vertices' coordinates (mapped through the clip
+  // weights for a clipped piece).
+  struct Texel {
+    glm::vec3 kd{1.0f}, ks{1.0f};
+  };
+  Texel sample(std::uint32_t i, const PieceRef& t, float b0, float b1, float b2, const MaterialMaps& maps) const {
+    const float* var = in.vb->varyings.data();
+    const std::size_t stride = static_cast<std::size_t>(in.vb->stride), uo = static_cast<std::size_t>(in.mode->varyings.uv);
+    const auto uv_of = [&](std::uint32_t v) { return glm::vec2(var[v * stride + uo], var[v * stride + uo + 1]); };
+    const glm::vec2 a = uv_of(t.v[0]), b = uv_of(t.v[1]), c = uv_of(t.v[2]);
+    const glm::vec2 uv = b0 * a + b1 * b + b2 * c;
+    glm::dvec2 uvk[3] = {a, b, c};
+    const std::uint32_t id = src.vis[i];
+    const SetupChunk& chunk = (*src.chunks)[piece_chunk(id)];
+    if (t.remap != kNoRemap) {
+      const ClipRemap& r = chunk.remaps[t.remap];
+      for (int k = 0; k < 3; ++k)
+        uvk[k] = glm::dvec2(r.bary[k].x * a + r.bary[k].y * b + r.bary[k].z * c);
+    }
+    const TriSetup& s = chunk.tris[piece_index(id)];
+    const std::int64_t px = std::int64_t{x0 + static_cast<int>(i % static_cast<std::uint32_t>(w))} * kSubpixel + kHalfPixel;
+    const std::int64_t py = std::int64_t{y0 + static_cast<int>(i / static_cast<std::uint32_t>(w))} * kSubpixel + kHalfPixel;
+    double wk[3], W = 0.0;
+    glm::dvec2 sum(0.0);
+    for (int k = 0; k < 3; ++k) {
+      const double q = in.perspective_correct ? static_cast<double>(s.q[k]) : 1.0;
+      wk[k] = static_cast<double>(edge_value(s, k, px, py)) * q;
+      W += wk[k];
+      sum += wk[k] * uvk[k];
+    }
+    glm::vec2 dx(0.0f), dy(0.0f);
+    if (W > 0.0) {
+      const glm::dvec2 u = sum / W;
+      glm::dvec2 sx(0.0), sy(0.0);
+      for (int k = 0; k < 3; ++k) {
+        const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        const double q = in.perspective_correct ? static_cast<double>(s.q[k]) : 1.0;
+        const double ex = -static_cast<double>(s.Y[k2] - s.Y[k1]) * kSubpixel;  // dE_k / dx per pixel
+        const double ey = static_cast<double>(s.X[k2] - s.X[k1]) * kSubpixel;   // dE_k / dy per pixel
+        sx += q * ex * (uvk[k] - u);
+        sy += q * ey * (uvk[k] - u);
+      }
+      dx = glm::vec2(sx / W), dy = glm::vec2(sy / W);
+    }
+    Texel tx;
+    if (maps.kd) tx.kd = glm::vec3(sample_texture(*maps.kd, uv, texture_lod(*maps.kd, dx, dy)));
+    if (maps.ks) tx.ks = glm::vec3(sample_texture(*maps.ks, uv, texture_lod(*maps.ks, dx, dy)));
+    return tx;
+  }
+
+  // clamp(T_kd d + T_ks s) per channel, to tile pixel i.
+  void combine(std::uint32_t i, const Texel& tx, glm::vec3 d, glm::vec3 s) const {
+    using detail::clamp01;
+    out[i] = glm::vec3(clamp01(tx.kd.x * d.x + tx.ks.x * s.x), clamp01(tx.kd.y * d.y + tx.ks.y * s.y),
+                       clamp01(tx.kd.z * d.z + tx.ks.z * s.z));
+  }
 
   void mask() const {
     for (std::size_t j = 0; j < count; ++j) out[tidx[j]] = glm::vec3(1.0f);
@@ -289,10 +363,58 @@ struct ResolveTile {
     }
   }
 
-  void phong() const {
+  // Textured flat: the triangle's two parts, T per pixel.
+  void flat_textured() const {
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t i = tidx[j];
+      const PieceRef& t = src.piece(i);
+      const MaterialMaps& maps = in.maps[material(t)];
+      if (!maps.any()) {  // its untextured color (flat_colors), as in flat()
+        out[i] = in.flat_colors[t.tri];
+        continue;
+      }
+      float b0, b1, b2;
+      src.weights(t, i, b0, b1, b2);
+      combine(i, sample(i, t, b0, b1, b2, maps), in.flat_colors[t.tri], in.flat_specular[t.tri]);
+    }
+  }
+
+  // Textured Gouraud: the per-vertex clamped parts interpolated apart, T per
+  // pixel; two-sided: the piece's side's parts.
+  void gouraud_textured() const {
+    const std::size_t stride = static_cast<std::size_t>(in.vb->stride);
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t i = tidx[j];
+      const PieceRef& t = src.piece(i);
+      float b0, b1, b2;
+      src.weights(t, i, b0, b1, b2);
+      const float* var = src.var + (in.mode->two_sided && src.back(i) ? kGouraudTexturedVaryings : 0);
+      const float *a = var + t.v[0] * stride, *b = var + t.v[1] * stride, *c = var + t.v[2] * stride;
+      const MaterialMaps& maps = in.maps[material(t)];
+      if (!maps.any()) {  // its untextured color, as in gouraud()
+        lerp_color(a, b, c, b0, b1, b2, &out[i].x);
+        continue;
+      }
+      const auto lerp3 = [&](int o) {
+        return b0 * glm::vec3(a[o], a[o + 1], a[o + 2]) + b1 * glm::vec3(b[o], b[o + 1], b[o + 2]) +
+               b2 * glm::vec3(c[o], c[o + 1], c[o + 2]);
+      };
+      combine(i, sample(i, t, b0, b1, b2, maps), lerp3(0), lerp3(3));
+    }
+  }
+
+  void phong() const { phong_batches<false>(); }
+  void phong_textured() const { phong_batches<true>(); }
+
+  // Phong, in batches of one material. Textured: a batch whose material has
+  // maps gets the two parts apart (shade_split) and T per pixel; the others
+  // are shaded as untextured.
+  template <bool Textured>
+  void phong_batches() const {
     const InterpFn interp = in.renormalize ? pick_interp<true>() : pick_interp<false>();
     const auto& vmat = in.mesh->vertex_material;
     ShadeBatch sb;
+    [[maybe_unused]] std::conditional_t<Textured, ShadeSpecular, char> spec;
     std::size_t first = 0;
     while (first < count) {
       int n = static_cast<int>(std::min<std::size_t>(kShadeBatch, count - first));
@@ -319,8 +441,25 @@ struct ResolveTile {
         for (int j = 0; j < n; ++j)
           if (src.back(ti[j])) sb.nx[j] = -sb.nx[j], sb.ny[j] = -sb.ny[j], sb.nz[j] = -sb.nz[j];
       const std::size_t mi = mat < in.materials->size() ? mat : 0;
-      in.shade(*in.env, (*in.materials)[mi], sb, n);
-      store_colors(sb, ti, n, out);
+      bool split = false;
+      if constexpr (Textured) {
+        split = in.maps[mi].any();
+        if (split) {
+          in.shade_split(*in.env, (*in.materials)[mi], sb, spec, n);
+          for (int j = 0; j < n; ++j) {
+            const std::uint32_t i = ti[j];
+            const PieceRef& t = src.piece(i);
+            float b0, b1, b2;
+            src.weights(t, i, b0, b1, b2);
+            combine(i, sample(i, t, b0, b1, b2, in.maps[mi]), glm::vec3(sb.r[j], sb.g[j], sb.b[j]),
+                    glm::vec3(spec.r[j], spec.g[j], spec.b[j]));
+          }
+        }
+      }
+      if (!split) {
+        in.shade(*in.env, (*in.materials)[mi], sb, n);
+        store_colors(sb, ti, n, out);
+      }
       first += static_cast<std::size_t>(n);
     }
   }
@@ -331,6 +470,9 @@ void resolve_flat(const ResolveTile& tile) { tile.flat(); }
 void resolve_gouraud(const ResolveTile& tile) { tile.gouraud(); }
 void resolve_gouraud_two_sided(const ResolveTile& tile) { tile.gouraud_two_sided(); }
 void resolve_phong(const ResolveTile& tile) { tile.phong(); }
+void resolve_flat_textured(const ResolveTile& tile) { tile.flat_textured(); }
+void resolve_gouraud_textured(const ResolveTile& tile) { tile.gouraud_textured(); }
+void resolve_phong_textured(const ResolveTile& tile) { tile.phong_textured(); }
 
 namespace {
 
@@ -437,7 +579,7 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   // Pass 2: the visible pixels only, into the tile's colors.
   const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, tile.w0.data(), tile.w1.data(),
                         tile.w2.data(), in.vb->varyings.data()};
-  in.mode->resolve(ResolveTile{in, tcol, tidx, count, src});
+  in.mode->resolve(ResolveTile{in, tcol, tidx, count, src, tile.x0, tile.y0, tile.w});
   // Pass 3: depth, coverage and colors to the frame, row by row.
   for (int ty = 0; ty < tile.h; ++ty) {
     const std::size_t row = static_cast<std::size_t>(ty) * w;

@@ -36,6 +36,10 @@ struct ResolveInput {
   ShadeFn shade;
   const PieceRef* const* chunk_refs;  // chunk_refs[c] = (*chunks)[c].refs.data()
   bool two_sided = false;             // pieces marked in SetupChunk::back are lit with -n
+  // textured modes (see shading_mode.h)
+  const glm::vec3* flat_specular = nullptr;  // flat: the specular part per input triangle
+  const MaterialMaps* maps = nullptr;        // per material (as `materials`)
+  ShadeSplitFn shade_split = nullptr;        // phong
 };
 
 // Per-thread scratch of the resolve stage, reused across tiles and frames;
@@ -56,6 +60,9 @@ void resolve_flat(const ResolveTile& tile);
 void resolve_gouraud(const ResolveTile& tile);
 void resolve_gouraud_two_sided(const ResolveTile& tile);
 void resolve_phong(const ResolveTile& tile);
+void resolve_flat_textured(const ResolveTile& tile);
+void resolve_gouraud_textured(const ResolveTile& tile);
+void resolve_phong_textured(const ResolveTile& tile);
 
 // Returns the number of visible pixels.
 // Turns the tile's barycentric numerators into weights in place.

@@ -14,6 +14,19 @@
 //   gouraud            lit clamped color (3), 0                                light (n)          -           interpolated color
 //   gouraud two-sided  color lit with n (3), 0, color lit with -n (3), 0       light (n and -n)   -           the piece's side's color
 //   phong              world position (3), normal (3), 0, 0                    position, normal   -           model per pixel
+//
+// Textured variants (a mesh with UVs and a material with map_Kd or map_Ks):
+// colour = T_kd (k_a I_a + sum_j I_j k_d f_d) + T_ks sum_j I_j k_s f_s
+// (OpenGL's separate specular color), clamped at the end; T is sampled per
+// pixel at the perspective-correct UV, with the LOD from its analytic
+// screen-space derivatives.
+//   flat               world position (3), uv (2)                              positions, uv      split parts per pixel: T, parts of the triangle
+//   gouraud            diffuse part (3), specular part (3), uv (2)             split, clamped     -           T, interpolated parts
+//                      (two-sided: then the same 8 lit with -n)
+//   phong              world position (3), normal (3), uv (2)                  position, normal,  -           T, split model per pixel
+//                                                                              uv
+// A material without maps in a textured frame gets exactly its untextured
+// color (combined part, specular part 0, T = 1, or Phong's untextured batch).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +35,7 @@
 
 namespace shadelab {
 
+struct Texture;
 struct VertexStageInput;
 struct SetupInput;
 struct ShadeBatch;
@@ -30,6 +44,16 @@ struct ResolveTile;
 // Floats per vertex of the untextured modes (see the table above).
 inline constexpr std::size_t kFlatVaryings = 3, kGouraudVaryings = 4, kPhongVaryings = 8;
 inline constexpr std::size_t kGouraudTwoSidedVaryings = 2 * kGouraudVaryings;
+// ... and of the textured ones.
+inline constexpr std::size_t kFlatTexturedVaryings = 5, kGouraudTexturedVaryings = 8, kPhongTexturedVaryings = 8;
+
+// A material's texture maps for one frame, resolved from Material's shared
+// pointers once per frame (null = none: T = 1).
+struct MaterialMaps {
+  const Texture* kd = nullptr;  // scales k_a I_a + sum_j I_j k_d f_d
+  const Texture* ks = nullptr;  // scales sum_j I_j k_s f_s
+  bool any() const { return kd != nullptr || ks != nullptr; }
+};
 
 // Floats per vertex in VertexBuffers::varyings and the offset of each
 // attribute in a vertex's floats (-1: not present).
@@ -39,6 +63,8 @@ struct VaryingLayout {
   int normal = -1;      // unit world normal (3)
   int color = -1;       // lit, clamped color (3)
   int back_color = -1;  // two-sided: the color lit with -n (3)
+  int specular = -1;    // textured Gouraud: the specular part (3), color holding the diffuse part
+  int uv = -1;          // texture coordinates (2)
 };
 
 // Writes the varyings of vertices [first, first + n): `world` holds their
@@ -55,6 +81,7 @@ using ResolveHook = void (*)(const ResolveTile& tile);
 struct ShadingMode {
   Shading shading;
   bool two_sided;      // this entry lights back-facing pieces with -n
+  bool textured;       // T per pixel (see above)
   VaryingLayout varyings;
   bool world;          // the vertex stage computes world positions
   bool normals;        // ... and unit world normals
@@ -66,6 +93,7 @@ struct ShadingMode {
 
 // The entry for a mode (two-sided lighting changes only Gouraud's entry;
 // flat and Phong flip their normals per piece within the same entry).
-const ShadingMode& shading_mode(Shading shading, bool two_sided = false);
+// Mask has no textured variant.
+const ShadingMode& shading_mode(Shading shading, bool two_sided = false, bool textured = false);
 
 }  // namespace shadelab

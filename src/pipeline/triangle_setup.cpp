@@ -502,6 +502,22 @@ void face_light(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tr
   for (int k = 0; k < n; ++k) in.flat_colors[tris[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
 }
 
+void face_light_textured(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tris, std::uint32_t material,
+                         int n) {
+  const std::size_t mi = material < in.materials->size() ? material : 0;
+  if (!in.maps[mi].any()) {
+    face_light(in, batch, tris, material, n);
+    for (int k = 0; k < n; ++k) in.flat_specular[tris[k]] = glm::vec3(0.0f);
+    return;
+  }
+  ShadeSpecular spec;
+  in.shade_split(*in.env, (*in.materials)[mi], batch, spec, n);
+  for (int k = 0; k < n; ++k) {
+    in.flat_colors[tris[k]] = glm::vec3(batch.r[k], batch.g[k], batch.b[k]);
+    in.flat_specular[tris[k]] = glm::vec3(spec.r[k], spec.g[k], spec.b[k]);
+  }
+}
+
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out) {
   pick_setup()(in, tri_begin, tri_end, out);
 }

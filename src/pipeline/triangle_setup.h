@@ -91,6 +91,11 @@ struct SetupInput {
   bool stream_records = false;
   TwoSided two_sided = TwoSided::off;
   bool mirrored = false;  // the model matrix flips handedness (negative determinant)
+  // textured flat: the specular part per input triangle (flat_colors holding
+  // the ambient and diffuse part), the materials' maps and the split kernel
+  glm::vec3* flat_specular = nullptr;
+  const MaterialMaps* maps = nullptr;
+  ShadeSplitFn shade_split = nullptr;
 };
 
 // Meshes up to this many triangles get their piece records written with
@@ -109,6 +114,11 @@ void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tr
 // The face hook of flat mode (see shading_mode.h): the model once per
 // triangle at its centroid with the face normal.
 void face_light(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tris, std::uint32_t material, int n);
+// Textured flat: the two parts apart, unclamped (k_a I_a + sum_j I_j k_d f_d
+// to flat_colors, sum_j I_j k_s f_s to flat_specular); a material without
+// maps gets its usual clamped color and a specular part of 0.
+void face_light_textured(const SetupInput& in, ShadeBatch& batch, const std::uint32_t* tris, std::uint32_t material,
+                         int n);
 
 // E_k at the center of pixel (x0, y0), fill-rule bias included (E - 1 where
 // edge k is not top-left), in wrapping 32-bit arithmetic: exact whenever the

@@ -15,13 +15,19 @@ namespace {
 // illumination model on the block's vertices, one call per run of one
 // material, colors to the varyings (r, g, b, 0 per vertex; two-sided: then
 // the color lit with -n, r, g, b, 0).
-template <bool TwoSided>
+// Textured: per vertex the diffuse part clamp(k_a I_a + sum_j I_j k_d f_d)
+// and the specular part clamp(sum_j I_j k_s f_s), then u, v; a material
+// without maps stores its usual color and a specular part of 0.
+template <bool TwoSided, bool Textured>
 void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
   const Mesh& mesh = *in.mesh;
   const auto material = [&](int j) {
     return mesh.vertex_material.empty() ? 0u : mesh.vertex_material[first + static_cast<std::size_t>(j)];
   };
+  constexpr std::size_t side = Textured ? kGouraudTexturedVaryings : kGouraudVaryings;  // floats of one side
+  constexpr std::size_t stride = TwoSided ? 2 * side : side;
   ShadeBatch run;
+  ShadeSpecular spec;
   for (int j0 = 0; j0 < n;) {
     const std::uint32_t mat = material(j0);
     int j1 = j0 + 1;
@@ -34,21 +40,33 @@ void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatc
       std::copy_n(w.nx + j0, m, run.nx), std::copy_n(w.ny + j0, m, run.ny), std::copy_n(w.nz + j0, m, run.nz);
       b = &run;
     }
-    constexpr std::size_t stride = TwoSided ? kGouraudTwoSidedVaryings : kGouraudVaryings;
-    in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
-    for (int j = j0; j < j1; ++j) {
-      const int k = b == &w ? j : j - j0;
-      float* v = var + static_cast<std::size_t>(j) * stride;
-      v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
-    }
-    if constexpr (TwoSided) {  // the back side: the same points lit with -n
-      for (int k = 0; k < j1 - j0; ++k) b->nx[k] = -b->nx[k], b->ny[k] = -b->ny[k], b->nz[k] = -b->nz[k];  // b == &w only when j0 == 0
-      in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
+    const bool split = Textured && in.maps[mi].any();
+    const auto light_side = [&](std::size_t offset) {
+      if (split)
+        in.shade_split(*in.env, (*in.materials)[mi], *b, spec, j1 - j0);
+      else
+        in.shade(*in.env, (*in.materials)[mi], *b, j1 - j0);
       for (int j = j0; j < j1; ++j) {
         const int k = b == &w ? j : j - j0;
-        float* v = var + static_cast<std::size_t>(j) * stride + kGouraudVaryings;
-        v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
+        float* v = var + static_cast<std::size_t>(j) * stride + offset;
+        if constexpr (Textured) {
+          using detail::clamp01;
+          const glm::vec2 uv = mesh.uvs[first + static_cast<std::size_t>(j)];
+          if (split)
+            v[0] = clamp01(b->r[k]), v[1] = clamp01(b->g[k]), v[2] = clamp01(b->b[k]), v[3] = clamp01(spec.r[k]),
+            v[4] = clamp01(spec.g[k]), v[5] = clamp01(spec.b[k]);
+          else
+            v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = v[4] = v[5] = 0.0f;
+          v[6] = uv.x, v[7] = uv.y;
+        } else {
+          v[0] = b->r[k], v[1] = b->g[k], v[2] = b->b[k], v[3] = 0.0f;
+        }
       }
+    };
+    light_side(0);
+    if constexpr (TwoSided) {  // the back side: the same points lit with -n
+      for (int k = 0; k < j1 - j0; ++k) b->nx[k] = -b->nx[k], b->ny[k] = -b->ny[k], b->nz[k] = -b->nz[k];  // b == &w only when j0 == 0
+      light_side(side);
     }
     j0 = j1;
   }
@@ -170,11 +188,36 @@ void vertex_positions_normals(const VertexStageInput&, std::size_t, int n, Shade
 }
 
 void vertex_light(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
-  light_block<false>(in, first, n, w, var);
+  light_block<false, false>(in, first, n, w, var);
 }
 
 void vertex_light_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
-  light_block<true>(in, first, n, w, var);
+  light_block<true, false>(in, first, n, w, var);
+}
+
+void vertex_positions_uv(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  const glm::vec2* uv = in.mesh->uvs.data() + first;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    float* v = var + j * kFlatTexturedVaryings;
+    v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = uv[j].x, v[4] = uv[j].y;
+  }
+}
+
+void vertex_positions_normals_uv(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  const glm::vec2* uv = in.mesh->uvs.data() + first;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    float* v = var + j * kPhongTexturedVaryings;
+    v[0] = w.px[j], v[1] = w.py[j], v[2] = w.pz[j], v[3] = w.nx[j], v[4] = w.ny[j], v[5] = w.nz[j];
+    v[6] = uv[j].x, v[7] = uv[j].y;
+  }
+}
+
+void vertex_light_textured(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  light_block<false, true>(in, first, n, w, var);
+}
+
+void vertex_light_textured_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& w, float* var) {
+  light_block<true, true>(in, first, n, w, var);
 }
 
 void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {

@@ -52,6 +52,8 @@ struct VertexStageInput {
   const std::vector<ShadeMaterial>* materials;  // gouraud only
   ShadeFn shade;                              // gouraud only
   int threads = 1;                            // OpenMP threads for the stage (the renderer's count)
+  const MaterialMaps* maps = nullptr;         // textured gouraud: per material (as `materials`)
+  ShadeSplitFn shade_split = nullptr;         // textured gouraud
 };
 
 // The vertex hooks of the shading modes (see shading_mode.h).
@@ -59,6 +61,11 @@ void vertex_positions(const VertexStageInput& in, std::size_t first, int n, Shad
 void vertex_positions_normals(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
 void vertex_light(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
 void vertex_light_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_positions_uv(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_positions_normals_uv(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_light_textured(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world, float* var);
+void vertex_light_textured_two_sided(const VertexStageInput& in, std::size_t first, int n, ShadeBatch& world,
+                                     float* var);
 
 // The clip-space position of vertex i, as the vertex stage computed it
 // (glm's (m0 x + m1 y) + (m2 z + m3 w) with w = 1, like its lane loop).

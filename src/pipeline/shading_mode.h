@@ -16,15 +16,16 @@
 //   phong              world position (3), normal (3), 0, 0                    position, normal   -           model per pixel
 //
 // Textured variants (a mesh with UVs and a material with map_Kd or map_Ks):
-// colour = T_kd (k_a I_a + sum_j I_j k_d f_d) + T_ks sum_j I_j k_s f_s
+// color = T_kd (k_a I_a + sum_j I_j k_d f_d) + T_ks sum_j I_j k_s f_s
 // (OpenGL's separate specular color), clamped at the end; T is sampled per
 // pixel at the perspective-correct UV, with the LOD from its analytic
 // screen-space derivatives.
-//   flat               world position (3), uv (2)                              positions, uv      split parts per pixel: T, parts of the triangle
-//   gouraud            diffuse part (3), specular part (3), uv (2)             split, clamped     -           T, interpolated parts
-//                      (two-sided: then the same 8 lit with -n)
-//   phong              world position (3), normal (3), uv (2)                  position, normal,  -           T, split model per pixel
-//                                                                              uv
+//   mode               varyings (floats a vertex)                              vertex hook        face hook   resolve hook
+//   flat               world position (3), uv (2)                              positions, uv      two parts   T, the triangle's parts
+//   gouraud            diffuse part (3), specular part (3), uv (2);            two parts, each    -           T, interpolated parts
+//                      two-sided: then the same 8 lit with -n                  clamped
+//   phong              world position (3), normal (3), uv (2)                  positions, normals -           T, the two parts per pixel
+//                                                                              and uv
 // A material without maps in a textured frame gets exactly its untextured
 // color (combined part, specular part 0, T = 1, or Phong's untextured batch).
 #pragma once

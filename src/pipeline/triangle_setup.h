@@ -60,8 +60,10 @@ struct ClipRemap {
   glm::vec3 bary[3];
 };
 
-// The output of setting up one contiguous range of input triangles. A piece is named across chunks by piece_id(chunk, index): at most
-// kChunkTriangles * 7 pieces per chunk (a triangle clipped to a 9-gon gives 7).
+// The output of setting up one contiguous range of input triangles (the
+// binner then sorts its pieces into tiles). A piece is named across chunks
+// by piece_id(chunk, index): at most kChunkTriangles * 7 pieces per chunk (a
+// triangle clipped to a 9-gon gives 7).
 struct alignas(64) SetupChunk {  // threads fill neighbouring chunks: keep them on separate cache lines
   std::vector<TriSetup> tris;
   std::vector<PieceRef> refs;  // refs[i] belongs to tris[i]

@@ -4,9 +4,11 @@
 //   valgrind --tool=callgrind --instr-atstart=no bench_frame --segments 224 --mode phong --threads 1
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #if __has_include(<valgrind/callgrind.h>)
@@ -19,13 +21,14 @@
 #include "bench_scene.h"
 #include "pipeline/build_info.h"
 #include "shadelab/render.h"
+#include "shadelab/texture.h"
 
 using namespace shadelab;
 
 int main(int argc, char** argv) {
   int segments = 224, frames = 1, warmup = 1, threads = 1, w = 1920, h = 1080, tile = 128;
   Shading mode = Shading::phong;
-  bool cull = false;
+  bool cull = false, textured = false;
   for (int i = 1; i < argc; ++i) {
     auto next = [&] { return i + 1 < argc ? argv[++i] : (std::fprintf(stderr, "missing value\n"), std::exit(2), nullptr); };
     if (!std::strcmp(argv[i], "--segments")) segments = std::atoi(next());
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(next());
     else if (!std::strcmp(argv[i], "--tile")) tile = std::atoi(next());
     else if (!std::strcmp(argv[i], "--cull")) cull = true;
+    else if (!std::strcmp(argv[i], "--textured")) textured = true;
     else if (!std::strcmp(argv[i], "--size")) {
       if (std::sscanf(next(), "%dx%d", &w, &h) != 2) return 2;
     } else if (!std::strcmp(argv[i], "--mode")) {
@@ -41,7 +45,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_frame [--segments N] [--mode M] [--threads N] [--frames N] [--warmup N] [--size WxH] "
-                   "[--tile N] [--cull]\n");
+                   "[--tile N] [--cull] [--textured]\n");
       return 2;
     }
   }
@@ -49,7 +53,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_frame: need --frames >= 1, --warmup >= 0 and --segments in [3, 4096]\n");
     return 2;
   }
-  const Scene scene = bench::issue5_scene(segments, segments);
+  Scene scene = bench::issue5_scene(segments, segments);
+  if (textured) {  // longitude/latitude UVs and a 256x256 checker as map_Kd: the textured path's cost
+    for (const glm::vec3& p : scene.mesh.positions)
+      scene.mesh.uvs.push_back(glm::vec2(std::atan2(p.z, p.x) / 6.2831853f + 0.5f,
+                                         std::asin(std::clamp(p.y, -1.0f, 1.0f)) / 3.14159265f + 0.5f));
+    std::vector<glm::vec4> texels;
+    for (int j = 0; j < 256; ++j)
+      for (int i = 0; i < 256; ++i) texels.push_back(((i / 16 + j / 16) % 2) ? glm::vec4(1.0f) : glm::vec4(0.3f, 0.3f, 0.3f, 1.0f));
+    scene.mesh.materials[0].map_kd = std::make_shared<const Texture>(make_texture(256, 256, std::move(texels), "checker"));
+  }
   RenderSettings rs;
   rs.width = w, rs.height = h, rs.shading = mode, rs.threads = threads, rs.tile_size = tile, rs.cull_back_faces = cull;
   Renderer r(rs);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -474,4 +475,25 @@ TEST(TextureRender, UvCountMismatchIsRejected) {
   Scene sc = su.scene(&kd, nullptr);
   sc.mesh.uvs.pop_back();
   EXPECT_THROW(render(sc, settings(Shading::phong)), std::invalid_argument);
+}
+
+// Non-finite and huge texture coordinates: finite colors in [0, 1], no crash.
+TEST(TextureRender, HostileUvsGiveFiniteColors) {
+  const PlaneScene su;
+  const TestTexture kd = noise(16, 16, 9);
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1e30f, -3e9f})
+    for (const ModeCase& mc : kModes) {
+      SCOPED_TRACE(std::string(mc.name) + " uv " + std::to_string(bad));
+      Scene sc = su.scene(&kd, &kd);
+      for (std::size_t i = 0; i < sc.mesh.uvs.size(); i += 3) sc.mesh.uvs[i] = glm::vec2(bad, 0.25f);
+      const Frame f = render(sc, settings(mc.shading));
+      int covered = 0;
+      bool ok = true;
+      for (std::size_t i = 0; i < f.color.size(); ++i) {
+        covered += f.coverage[i];
+        for (int c = 0; c < 3; ++c) ok &= f.color[i][c] >= 0.0f && f.color[i][c] <= 1.0f;  // false for NaN
+      }
+      EXPECT_TRUE(ok);
+      EXPECT_GT(covered, 0);
+    }
 }

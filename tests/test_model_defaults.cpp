@@ -80,6 +80,12 @@ TEST(ModelDefaults, GeneratedTexturedModelsLookRightWithNoFlags) {
     EXPECT_LE(m.mean_luminance, 0.85) << name;
     EXPECT_GE(m.span, 0.65) << name;
     EXPECT_LE(m.border, 0.01) << name;
+    // The texture shows: the same scene with textures off (RenderSettings::
+    // textures, as --no-textures) is a different image.
+    RenderSettings untextured = rs.settings;
+    untextured.textures = false;
+    const Frame plain = render(rs.scene, untextured);
+    EXPECT_NE(plain.color, render(rs.scene, rs.settings).color) << name << ": the checker texture changes nothing";
     ++checked;
   }
   EXPECT_GE(checked, 2) << "models/ should hold the generated textured examples (gen torus/plane --checker)";

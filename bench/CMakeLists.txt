@@ -19,6 +19,22 @@ endif()
 shadelab_bench(bench_table bench_table.cpp)
 shadelab_bench(bench_frame bench_frame.cpp)
 shadelab_bench(bench_depth bench_depth.cpp)
+
+# The llvmpipe reference columns of bench_table and bench_depth: Mesa's
+# OSMesa (Debian libosmesa6-dev, optional, bench only). Without it both
+# print "llvmpipe: not built".
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  add_library(shadelab_gl_reference STATIC gl_reference.cpp)
+  target_include_directories(shadelab_gl_reference PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(shadelab_gl_reference PUBLIC shadelab::core shadelab_flags PkgConfig::OSMESA)
+  target_compile_definitions(shadelab_gl_reference PUBLIC SHADELAB_HAVE_OSMESA=1)
+  foreach(target bench_table bench_depth)
+    target_link_libraries(${target} PRIVATE shadelab_gl_reference)
+  endforeach()
+else()
+  message(STATUS "OSMesa not found (apt install libosmesa6-dev): bench_table/bench_depth print no llvmpipe columns")
+endif()
 shadelab_bench(bench_golden golden.cpp)
 shadelab_bench(bench_obj_load obj_load.cpp)
 target_link_libraries(bench_obj_load PRIVATE tinyobjloader::tinyobjloader)

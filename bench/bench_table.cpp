@@ -2,7 +2,14 @@
 // 1M triangles, Gouraud and Phong, 1 and 2 threads; then how the frame time
 // grows with the triangle count and with the resolution.
 //
-//   bench_table [--frames N] [--warmup N] [--no-scaling] [--only-table]
+//   bench_table [--frames N] [--warmup N] [--no-scaling] [--only-scaling] [--no-gl]
+//
+// With the llvmpipe harness built (gl_reference.h), each 2-thread row of the
+// issue table also renders the same scene with Mesa llvmpipe (LP_NUM_THREADS
+// = 2) in the same child process, right after shadelab's frames: its median,
+// min and max over as many frames, the ratio shadelab / llvmpipe of the
+// medians, and how closely the two images agree (2/255 on >= 99.5 % of the
+// pixels both cover is the issue's bar).
 //
 // Each group of cases runs in a child process (fork), so the peak resident
 // memory reported for it is that of generating its mesh and rendering it,
@@ -18,10 +25,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "bench_scene.h"
+#include "gl_reference.h"
 #include "pipeline/build_info.h"
 #include "shadelab/render.h"
 
@@ -45,9 +54,17 @@ struct Result {
   double cpu = 0;  // median process CPU time per frame (all threads), ms
   double vertex = 0, setup = 0, raster = 0, shade = 0;  // medians of the per-stage times
   std::uint64_t triangles = 0, shaded = 0;
+  // llvmpipe, same scene and mode (2-thread rows, when the harness is built)
+  bool gl = false;
+  double gl_med = 0, gl_min = 0, gl_max = 0;
+  double gl_within_2 = 0;  // fraction of pixels covered in both within 2/255
+  std::uint64_t gl_mismatch = 0;  // pixels covered in one image only
+  double gl_max_abs = 0;          // largest channel error, in 8-bit steps
+  double shadelab_peak_mib = 0;   // the child's peak RSS before llvmpipe ran (0: llvmpipe did not run)
 };
 
 int g_frames = 30, g_warmup = 5;
+bool g_gl = true;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -76,6 +93,33 @@ double cpu_ms(bool whole_process) {
 // left (alternating single frames made 1 thread look up to 25 % slower).
 // One Renderer keeps the peak memory that of one render.
 constexpr int kTurn = 5;
+
+#ifdef SHADELAB_HAVE_OSMESA
+// llvmpipe's frames of `c` (same warm-up and frame counts as shadelab's), and
+// its image against shadelab's `frame`. One context per child process: the
+// first sets LP_NUM_THREADS.
+void measure_gl(const Scene& scene, const Config& c, const Frame& frame, Result& o) {
+  static std::unique_ptr<bench::GlReference> gl;
+  if (!gl) {
+    gl = std::make_unique<bench::GlReference>(c.width, c.height, c.threads);
+    std::printf("  (llvmpipe context: %s)\n", gl->renderer().c_str());
+    std::fflush(stdout);  // the child leaves by _exit
+  }
+  gl->load(scene);
+  for (int i = 0; i < g_warmup; ++i) gl->render(c.shading);
+  std::vector<double> ms;
+  for (int i = 0; i < g_frames; ++i) ms.push_back(gl->render(c.shading));
+  o.gl = true;
+  o.gl_med = median(ms);
+  o.gl_min = *std::min_element(ms.begin(), ms.end());
+  o.gl_max = *std::max_element(ms.begin(), ms.end());
+  const bench::GlAgreement a = bench::compare_with_gl(bench::frame_image(frame), gl->image());
+  o.gl_within_2 = a.within_2;
+  o.gl_mismatch = a.coverage_mismatch;
+  o.gl_max_abs = a.max_abs * 255.0;
+}
+#endif
+
 std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
   RenderSettings rs;
   rs.width = cs[0].width, rs.height = cs[0].height, rs.shading = cs[0].shading;
@@ -121,6 +165,14 @@ std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
     o.triangles = r.stats().triangles_in;
     o.shaded = r.stats().pixels_shaded;
   }
+#ifdef SHADELAB_HAVE_OSMESA
+  struct rusage self {};
+  getrusage(RUSAGE_SELF, &self);  // before llvmpipe allocates anything
+  for (Result& o : out) o.shadelab_peak_mib = static_cast<double>(self.ru_maxrss) / 1024.0;
+  if (g_gl)
+    for (std::size_t k = 0; k < cs.size(); ++k)
+      if (cs[k].threads == 2) measure_gl(scene, cs[k], r.render(scene), out[k]);
+#endif
   return out;
 }
 
@@ -190,8 +242,16 @@ void print_header() {
   std::printf("  build   : %s, compiler %s, flags -ffp-contract=off (no fast-math)\n", SHADELAB_BUILD_TYPE, __VERSION__);
   std::printf("  ISA     : %s\n", build_info::isa_summary().c_str());
   std::printf("  frames  : median/min/max of %d frames after %d warm-up frames, Renderer::render() wall time;\n"
-              "            the 1- and 2-thread rows of a mode take turns of %d frames (+1 uncounted)\n\n",
+              "            the 1- and 2-thread rows of a mode take turns of %d frames (+1 uncounted)\n",
               g_frames, g_warmup, kTurn);
+#ifdef SHADELAB_HAVE_OSMESA
+  if (g_gl) {
+    std::printf("  llvmpipe: OSMesa, LP_NUM_THREADS=2, the same frame counts, glFinish per frame; gouraud = fixed\n"
+                "            function, phong = GLSL per-fragment (bench/gl_reference.h)\n\n");
+    return;
+  }
+#endif
+  std::printf("  %s\n\n", g_gl ? bench::kGlReferenceMissing : "llvmpipe: skipped (--no-gl)");
 }
 
 void table() {
@@ -211,12 +271,19 @@ void table() {
       if (c.threads == 2) std::snprintf(speedup, sizeof speedup, "%.2fx", res[i - 1].med / r.med);
       std::printf("%-10llu %-8s %3d %7.2fms %7.2fms %7.2fms %7.2fms  %7.2f %7.2f %7.2f %7.2f  %8s %7.0fMB\n",
                   static_cast<unsigned long long>(r.triangles), shading_name(c.shading), c.threads, r.med, r.min,
-                  r.max, r.cpu, r.vertex, r.setup, r.raster, r.shade, speedup, peak);
+                  r.max, r.cpu, r.vertex, r.setup, r.raster, r.shade, speedup,
+                  r.shadelab_peak_mib > 0 ? r.shadelab_peak_mib : peak);
+      if (r.gl)
+        std::printf("%-10s %-8s %3s %7.2fms %7.2fms %7.2fms  ratio shadelab/llvmpipe %.3f;  images: %.3f %% of "
+                    "pixels within 2/255 (max %.0f/255), %llu covered in one only\n",
+                    "  llvmpipe", shading_name(c.shading), "2", r.gl_med, r.gl_min, r.gl_max, r.med / r.gl_med,
+                    100.0 * r.gl_within_2, r.gl_max_abs, static_cast<unsigned long long>(r.gl_mismatch));
     }
   }
   std::printf("(cpu: median CPU time per frame summed over threads; per-stage columns: medians in ms of wall time,\n"
               " raster/shade split the tile phase by busy time)\n");
-  std::printf("(peak RSS: whole child process that generated the mesh and rendered these rows)\n\n");
+  std::printf("(peak RSS: whole child process that generated the mesh and rendered these rows, measured before\n"
+              " llvmpipe ran in it)\n\n");
 }
 
 void chart_row(const char* label, double ms, double max_ms) {
@@ -280,8 +347,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--warmup") && i + 1 < argc) g_warmup = std::max(0, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-scaling")) do_scaling = false;
     else if (!std::strcmp(argv[i], "--only-scaling")) do_table = false;
+    else if (!std::strcmp(argv[i], "--no-gl")) g_gl = false;
     else {
-      std::fprintf(stderr, "usage: bench_table [--frames N] [--warmup N] [--no-scaling] [--only-scaling]\n");
+      std::fprintf(stderr, "usage: bench_table [--frames N] [--warmup N] [--no-scaling] [--only-scaling] [--no-gl]\n");
       return 2;
     }
   }

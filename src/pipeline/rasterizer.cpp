@@ -31,6 +31,9 @@ void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int cap
   blocks_x = (w + kDepthBlock - 1) / kDepthBlock;
   const std::size_t blocks = static_cast<std::size_t>(blocks_x) * static_cast<std::size_t>((h + kDepthBlock - 1) / kDepthBlock);
   zmax.assign(blocks, 1.0f);  // the cleared depth
+  zmin.assign(blocks, 1.0f);
+  cover.assign(blocks, 0);
+  zcover.assign(blocks, 1.0f);
 }
 
 namespace {
@@ -126,14 +129,28 @@ struct LaneDepthTest {
     store_lanes(w2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(w2 + i));
     passes -= (U)pass;
   }
+  // A lane group where every lane is covered and provably passes: the new
+  // values are stored without reading the old ones.
+  [[gnu::always_inline]] void store_all(std::size_t i, const F& z, const F& f0, const F& f1, const F& f2, U& passes,
+                                        U& tested) const {
+    store_lanes(depth + i, z);
+    store_lanes(vis + i, id);
+    store_lanes(w0 + i, Persp ? f0 * q0 : f0);
+    store_lanes(w1 + i, Persp ? f1 * q1 : f1);
+    store_lanes(w2 + i, Persp ? f2 * q2 : f2);
+    passes += 1u;
+    tested += 1u;
+  }
 };
 
 
 // Adds each lane's count of depth-test passes to `lane_passes` and of
 // covered centers tested to `lane_tested` (summed by the caller every few
 // thousand pieces, not per piece).
-// SkipHidden: see LaneDepthTest.
-template <int L, bool Persp, bool SkipHidden = false>
+// SkipHidden: see LaneDepthTest. AllPass: every center of the span is
+// covered and passes (raster_blocked proved it), and the span's width is a
+// multiple of L.
+template <int L, bool Persp, bool SkipHidden = false, bool AllPass = false>
 [[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                  typename Lanes<L>::U& lane_passes,
                                                  typename Lanes<L>::U& lane_tested) {
@@ -174,8 +191,12 @@ template <int L, bool Persp, bool SkipHidden = false>
       const F f2 = __builtin_convertvector((I)(e2 - b2), F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
       const U all = e0 | e1 | e2;
-      const I covered = ((I)all >= 0) & (lane_index <= span - xs);
-      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      if constexpr (AllPass) {
+        depth_test.store_all(i, z, f0, f1, f2, passes, tested);
+      } else {
+        const I covered = ((I)all >= 0) & (lane_index <= span - xs);
+        depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      }
     }
   }
   lane_passes = passes;
@@ -283,7 +304,7 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
 // under 2^51), hence exact in a double, and its sign test exact. float(E)
 // from that double rounds once, as from the 64-bit integer: the same bits as
 // raster_wide below, which stays as the one-piece path and the reference.
-template <int L, bool Persp, bool SkipHidden>
+template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
 [[gnu::always_inline]] inline void raster_wide_lanes(const TriSetup& t, TileBuffers& tile, std::uint32_t id,
                                                      const Span& s, typename Lanes<L>::U& lane_passes,
                                                      typename Lanes<L>::U& lane_tested) {
@@ -325,99 +346,186 @@ template <int L, bool Persp, bool SkipHidden>
       const F f1 = __builtin_convertvector(e1 - b1, F);
       const F f2 = __builtin_convertvector(e2 - b2, F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
-      const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
-      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      if constexpr (AllPass) {
+        depth_test.store_all(i, z, f0, f1, f2, passes, tested);
+      } else {
+        const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
+        depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      }
     }
   }
   lane_passes = passes;
   lane_tested = tested;
 }
 
+// The centers of a w x h block (w, h <= 8) that a piece covers, as bits
+// y * 8 + x: the same sign test of the same exact edge values as the row
+// loops, from the biased values e at the block's first center and the
+// integer steps per pixel (all below 2^52 in magnitude, so exact in int64).
+[[gnu::always_inline]] inline std::uint64_t block_coverage(const std::int64_t e[3], const std::int64_t sx[3],
+                                                           const std::int64_t sy[3], int w, int h) {
+  typedef std::int64_t V __attribute__((vector_size(64)));
+  const V lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const V bit = {1, 2, 4, 8, 16, 32, 64, 128};
+  const V in_row = lane < w;
+  V r0 = e[0] + lane * sx[0], r1 = e[1] + lane * sx[1], r2 = e[2] + lane * sx[2];
+  std::uint64_t mask = 0;
+  for (int y = 0; y < h; ++y, r0 += sy[0], r1 += sy[1], r2 += sy[2]) {
+    const V bits = ((r0 | r1 | r2) >= 0) & in_row & bit;
+    std::int64_t row = 0;
+    for (int l = 0; l < 8; ++l) row |= bits[l];
+    mask |= static_cast<std::uint64_t>(row) << (8 * y);
+  }
+  return mask;
+}
+
+// The bits of a w x h block's centers.
+[[gnu::always_inline]] inline std::uint64_t block_cells(int w, int h) {
+  const std::uint64_t row = (1ull << w) - 1;
+  std::uint64_t mask = 0;
+  for (int y = 0; y < h; ++y) mask |= row << (8 * y);
+  return mask;
+}
+
+// The float nearest to v on the side that keeps a bound: at most / at least v.
+[[gnu::always_inline]] inline float float_below(double v) {
+  const float f = static_cast<float>(v);
+  return static_cast<double>(f) > v ? std::nextafter(f, -1.0f) : f;
+}
+[[gnu::always_inline]] inline float float_above(double v) {
+  const float f = static_cast<float>(v);
+  return static_cast<double>(f) < v ? std::nextafter(f, 2.0f) : f;
+}
+
 // A large piece, one kDepthBlock-square block of the tile at a time.
 // Per block, from the exact edge values at its four corner centers (edge
 // functions are affine, the block's centers a rectangle, so the extremes are
-// at the corners): a block outside one edge is skipped; a block where the
+// at the corners; the corners are stepped from block to block in exact
+// 64-bit integers): a block outside one edge is skipped; a block where the
 // piece's depth is provably >= the block's bound (zmax) is skipped, since no
-// center can pass LESS there; the rest is rasterized exactly as row by row
+// center can pass LESS there; a block the piece covers only in part is
+// skipped when the centers it covers all hold depths <= zcover <= the
+// piece's (TileBuffers::cover); the rest is rasterized exactly as row by row
 // (same integers, same float operations, so the same image). A block the
-// piece covers entirely holds only depths <= the piece's, and its bound is
-// tightened to the exact maximum.
+// piece covers entirely, with a depth provably below every depth the block
+// holds (zmin), is stored without the depth test (every center passes). A
+// block the piece covers entirely holds only depths <= the piece's, and its
+// bound is tightened to the exact maximum.
 //
-// The depth bound: a center's depth is computed in float as
+// The depth bounds: a center's depth is computed in float as
 // z0 + f1 dz1 + f2 dz2 (f_k = float(E_k), four roundings), within
 // 4 * 2^-24 * (|z0| + |f1 dz1| + |f2 dz2|) of the exact plane. The plane's
-// minimum over the block (at a corner, in double) less 2^-21 times the
-// largest such magnitude is a lower bound of every computed depth. A plane
-// of constant depth (dz1 = dz2 = 0) computes z0 exactly.
+// minimum (maximum) over the block (at a corner, in double) less (plus)
+// 2^-21 times the largest such magnitude bounds every computed depth from
+// below (above). A plane of constant depth (dz1 = dz2 = 0) computes z0
+// exactly.
 template <int L, bool Persp, bool Wide>
 [[gnu::always_inline]] inline void raster_blocked(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                   typename Lanes<L>::U& lane_passes,
                                                   typename Lanes<L>::U& lane_tested) {
-  std::uint32_t sx[3], sy[3], box[3], unbias[3];
+  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
+  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
+  const int gx = tile.x0 + bx_first * kDepthBlock, gy = tile.y0 + by_first * kDepthBlock;  // first block's first center
+  std::int64_t sx[3], sy[3], row_e[3], unbias[3];
   for (int k = 0; k < 3; ++k) {
     const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
-    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
-    box[k] = Wide ? 0u : edge_at_box(t, k);
-    unbias[k] = ((t.top_left >> k) & 1u) ? 0u : 1u;
+    sx[k] = std::int64_t{t.Y[k1] - t.Y[k2]} * kSubpixel;  // dE/dx per pixel
+    sy[k] = std::int64_t{t.X[k2] - t.X[k1]} * kSubpixel;  // dE/dy per pixel
+    unbias[k] = ((t.top_left >> k) & 1u) ? 0 : 1;
+    row_e[k] = edge_value(t, k, std::int64_t{gx} * kSubpixel + kHalfPixel, std::int64_t{gy} * kSubpixel + kHalfPixel) -
+               unbias[k];  // biased: negative = outside, as the row loops test it
   }
+  const std::int64_t bsx[3] = {sx[0] * kDepthBlock, sx[1] * kDepthBlock, sx[2] * kDepthBlock};
+  const std::int64_t bsy[3] = {sy[0] * kDepthBlock, sy[1] * kDepthBlock, sy[2] * kDepthBlock};
   const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
   const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
   const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
-  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
-  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
-  for (int by = by_first; by <= by_last; ++by) {
+  for (int by = by_first; by <= by_last; ++by, row_e[0] += bsy[0], row_e[1] += bsy[1], row_e[2] += bsy[2]) {
     const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
-    for (int bx = bx_first; bx <= bx_last; ++bx) {
+    const int hy = cy1 - cy0;
+    std::int64_t blk[3] = {row_e[0], row_e[1], row_e[2]};
+    for (int bx = bx_first; bx <= bx_last; ++bx, blk[0] += bsx[0], blk[1] += bsx[1], blk[2] += bsx[2]) {
       const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
-      const int cxs[2] = {cx0, cx1}, cys[2] = {cy0, cy1};
+      const int wx = cx1 - cx0;
       bool outside = false, inside = true;
-      double zlo = 0.0, mag = 0.0;
-      std::int64_t e[3][4];  // biased edge values (negative = outside), as the row loops compute them
+      std::int64_t e[3][4];  // biased edge values at the corner centers
       for (int k = 0; k < 3; ++k) {
-        int negative = 0;
-        for (int c = 0; c < 4; ++c) {
-          if constexpr (Wide) {
-            e[k][c] = edge_value(t, k, std::int64_t{cxs[c & 1]} * kSubpixel + kHalfPixel,
-                                 std::int64_t{cys[c >> 1]} * kSubpixel + kHalfPixel) - std::int64_t{unbias[k]};
-          } else {
-            const std::uint32_t dx = static_cast<std::uint32_t>(cxs[c & 1] - t.x0), dy = static_cast<std::uint32_t>(cys[c >> 1] - t.y0);
-            e[k][c] = static_cast<std::int32_t>(box[k] + dx * sx[k] + dy * sy[k]);  // exact: the piece is narrow
-          }
-          negative += e[k][c] < 0;
-        }
+        e[k][0] = blk[k];
+        e[k][1] = blk[k] + wx * sx[k];
+        e[k][2] = blk[k] + hy * sy[k];
+        e[k][3] = e[k][1] + hy * sy[k];
+        const int negative = (e[k][0] < 0) + (e[k][1] < 0) + (e[k][2] < 0) + (e[k][3] < 0);
         outside |= negative == 4;
         inside &= negative == 0;
       }
       if (outside) continue;
       const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x) + static_cast<std::size_t>(bx);
-      for (int c = 0; c < 4; ++c) {
-        const double f1 = double(e[1][c]) + unbias[1], f2 = double(e[2][c]) + unbias[2];
-        const double z = z0 + f1 * dz1 + f2 * dz2;
-        const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
-        zlo = c == 0 ? z : std::min(zlo, z);
-        mag = std::max(mag, m);
+      double zlo = z0, zhi = z0;
+      if (!flat_depth) {
+        double mag = 0.0;
+        for (int c = 0; c < 4; ++c) {
+          const double f1 = double(e[1][c] + unbias[1]), f2 = double(e[2][c] + unbias[2]);
+          const double z = z0 + f1 * dz1 + f2 * dz2;
+          const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
+          zlo = c == 0 ? z : std::min(zlo, z);
+          zhi = c == 0 ? z : std::max(zhi, z);
+          mag = std::max(mag, m);
+        }
+        zlo -= mag * 0x1p-21;
+        zhi += mag * 0x1p-21;
       }
-      if (!flat_depth) zlo -= mag * 0x1p-21;
       if (zlo >= double(tile.zmax[b])) continue;
       const Span block{std::max(s.px0, cx0), std::max(s.py0, cy0), std::min(s.px1, cx1), std::min(s.py1, cy1)};
-      if constexpr (Wide)
-        raster_wide_lanes<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
-      else
-        raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      const bool whole = block.px0 == cx0 && block.px1 == cx1 && block.py0 == cy0 && block.py1 == cy1;
+      const std::uint64_t cells = block_cells(wx + 1, hy + 1);
+      std::uint64_t covered = cells;  // the centers the piece covers, within its box
+      if (!inside || !whole) {
+        const std::uint64_t in_span = block_cells(block.px1 - cx0 + 1, block.py1 - cy0 + 1) &
+                                      ~block_cells(block.px0 - cx0, block.py1 - cy0 + 1) &
+                                      ~block_cells(wx + 1, block.py0 - cy0);
+        covered = block_coverage(blk, sx, sy, wx + 1, hy + 1) & in_span;
+        if (covered == 0) continue;
+        // Only centers that already hold a depth <= zcover <= the piece's: none can pass.
+        if ((covered & ~tile.cover[b]) == 0 && zlo >= double(tile.zcover[b])) continue;
+      }
+      const bool all_pass = inside && whole && wx + 1 == kDepthBlock && zhi < double(tile.zmin[b]);
+      if constexpr (Wide) {
+        if (all_pass)
+          raster_wide_lanes<L, Persp, true, true>(t, tile, id, block, lane_passes, lane_tested);
+        else
+          raster_wide_lanes<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      } else {
+        if (all_pass)
+          raster_narrow<L, Persp, true, true>(t, tile, id, block, lane_passes, lane_tested);
+        else
+          raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      }
+      tile.zmin[b] = std::min(tile.zmin[b], float_below(zlo));
       // Tighten the bound where it can drop: the piece covered the whole
       // block (every center now holds its depth or a nearer one), or the
       // block still had its cleared bound (pieces that each cover part of
       // it, e.g. the two triangles of a quad, may have covered it together).
-      if (inside || tile.zmax[b] == 1.0f) {
+      // A block drawn everywhere (every depth below the cleared 1) is
+      // covered at depths <= its bound.
+      if (all_pass && flat_depth) {
+        tile.zmax[b] = t.z0;  // every center now holds exactly z0
+      } else if (inside || tile.zmax[b] == 1.0f) {
         float zm = 0.0f;
         const float* depth = tile.depth.data();
         for (int y = cy0; y <= cy1; ++y) {
           const float* row = depth + static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
                              static_cast<std::size_t>(cx0 - tile.x0);
-          for (int x = 0; x <= cx1 - cx0; ++x) zm = std::max(zm, row[x]);
+          for (int x = 0; x <= wx; ++x) zm = std::max(zm, row[x]);
         }
         tile.zmax[b] = zm;
+      }
+      if (tile.zmax[b] < 1.0f) {
+        tile.cover[b] = cells;
+        tile.zcover[b] = tile.zmax[b];
+      } else {
+        // The centers the piece covered now hold depths <= the piece's maximum.
+        tile.zcover[b] = tile.cover[b] ? std::max(tile.zcover[b], float_above(zhi)) : float_above(zhi);
+        tile.cover[b] |= covered;
       }
     }
   }

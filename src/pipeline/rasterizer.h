@@ -32,6 +32,17 @@ struct alignas(64) TileBuffers {
   // depth over a block is provably >= the bound cannot pass there and skips
   // the block.
   std::vector<float> zmax;
+  // A lower bound of the depths each block holds (cleared: 1): a piece whose
+  // depth over a block it covers entirely is provably below it passes at every
+  // center, and is stored without reading the old values.
+  std::vector<float> zmin;
+  // Per block, the centers known to hold a depth <= zcover (bit y * 8 + x of
+  // the block; 0 = none yet). A piece that covers only such centers of a
+  // block and whose depth there is >= zcover cannot pass anywhere in it: this
+  // rejects pieces in the blocks along their own edges, where zmax stays at
+  // the cleared 1 (coincident copies of one triangle).
+  std::vector<std::uint64_t> cover;
+  std::vector<float> zcover;
   int blocks_x = 0;
   std::uint64_t fragments = 0;          // depth-test passes
   std::uint64_t tested = 0;             // covered pixel centers depth-tested (the work --max-fragments limits)
@@ -41,7 +52,8 @@ struct alignas(64) TileBuffers {
   void reset(int tile_x0, int tile_y0, int width, int height, int capacity_side);
 };
 
-// Side of a hierarchical-depth block, in pixels.
+// Side of a hierarchical-depth block, in pixels (8: a block's centers are
+// the 64 bits of TileBuffers::cover).
 inline constexpr int kDepthBlock = 8;
 
 // Pieces whose box (clipped to the tile) has at least this many pixel

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "shadelab/cpu_dispatch.h"
 
 // The lane helpers below pass vector values; they are always inlined, so the
@@ -32,6 +36,7 @@ void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int cap
   const std::size_t blocks = static_cast<std::size_t>(blocks_x) * static_cast<std::size_t>((h + kDepthBlock - 1) / kDepthBlock);
   zmax.assign(blocks, 1.0f);  // the cleared depth
   zmin.assign(blocks, 1.0f);
+  unblocked = false;
   cover.assign(blocks, 0);
   zcover.assign(blocks, 1.0f);
 }
@@ -358,6 +363,21 @@ template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
   lane_tested = tested;
 }
 
+// The sign bits of 8 int64 lanes, lane l at bit l.
+template <class V>
+[[gnu::always_inline]] inline std::uint64_t sign_bits(const V& v) {
+#if defined(__SSE2__)
+  __m128d part[4];
+  std::memcpy(part, &v, sizeof part);
+  return static_cast<std::uint64_t>(_mm_movemask_pd(part[0]) | _mm_movemask_pd(part[1]) << 2 |
+                                    _mm_movemask_pd(part[2]) << 4 | _mm_movemask_pd(part[3]) << 6);
+#else
+  std::uint64_t bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= static_cast<std::uint64_t>(v[l] < 0) << l;
+  return bits;
+#endif
+}
+
 // The centers of a w x h block (w, h <= 8) that a piece covers, as bits
 // y * 8 + x: the same sign test of the same exact edge values as the row
 // loops, from the biased values e at the block's first center and the
@@ -366,15 +386,12 @@ template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
                                                            const std::int64_t sy[3], int w, int h) {
   typedef std::int64_t V __attribute__((vector_size(64)));
   const V lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  const V bit = {1, 2, 4, 8, 16, 32, 64, 128};
-  const V in_row = lane < w;
+  const std::uint64_t in_row = (1ull << w) - 1;
   V r0 = e[0] + lane * sx[0], r1 = e[1] + lane * sx[1], r2 = e[2] + lane * sx[2];
   std::uint64_t mask = 0;
   for (int y = 0; y < h; ++y, r0 += sy[0], r1 += sy[1], r2 += sy[2]) {
-    const V bits = ((r0 | r1 | r2) >= 0) & in_row & bit;
-    std::int64_t row = 0;
-    for (int l = 0; l < 8; ++l) row |= bits[l];
-    mask |= static_cast<std::uint64_t>(row) << (8 * y);
+    const V any_negative = r0 | r1 | r2;  // sign bit set: outside some edge
+    mask |= (~sign_bits(any_negative) & in_row) << (8 * y);
   }
   return mask;
 }
@@ -397,6 +414,25 @@ template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
   return static_cast<double>(f) < v ? std::nextafter(f, 2.0f) : f;
 }
 
+// Floor and ceiling of a / b for b > 0.
+[[gnu::always_inline]] inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// Narrows [lo, hi] to the blocks bx = first + j (j >= 0) where a + j * step >= 0.
+[[gnu::always_inline]] inline void keep_nonnegative(int& lo, int& hi, int first, std::int64_t a, std::int64_t step) {
+  constexpr std::int64_t kFar = 1 << 20;  // beyond any tile's blocks
+  if (step == 0) {
+    if (a < 0) hi = lo - 1;
+  } else if (step > 0) {
+    const std::int64_t j = -floor_div(a, step);  // ceil(-a / step)
+    lo = std::max<std::int64_t>(lo, first + std::clamp<std::int64_t>(j, -kFar, kFar));
+  } else {
+    const std::int64_t j = floor_div(a, -step);
+    hi = std::min<std::int64_t>(hi, first + std::clamp<std::int64_t>(j, -kFar, kFar));
+  }
+}
+
 // A large piece, one kDepthBlock-square block of the tile at a time.
 // Per block, from the exact edge values at its four corner centers (edge
 // functions are affine, the block's centers a rectangle, so the extremes are
@@ -406,7 +442,12 @@ template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
 // center can pass LESS there; a block the piece covers only in part is
 // skipped when the centers it covers all hold depths <= zcover <= the
 // piece's (TileBuffers::cover); the rest is rasterized exactly as row by row
-// (same integers, same float operations, so the same image). A block the
+// (same integers, same float operations, so the same image). Per row of
+// blocks, the blocks that can touch the piece and those wholly inside it
+// are found first, from each edge's value along the row (treating every
+// block as a full 8x8 one: a block cut by the tile's edge is a part of
+// one), so the blocks outside are not visited and a constant-depth piece
+// skips its hidden inner blocks by their bound alone. A block the
 // piece covers entirely, with a depth provably below every depth the block
 // holds (zmin), is stored without the depth test (every center passes). A
 // block the piece covers entirely holds only depths <= the piece's, and its
@@ -440,11 +481,50 @@ template <int L, bool Persp, bool Wide>
   const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
   const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
   const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
+  constexpr int kLast = kDepthBlock - 1;
+  std::int64_t lo_off[3], hi_off[3];  // the smallest and largest corner value of a full block, less its first center's
+  for (int k = 0; k < 3; ++k) {
+    lo_off[k] = std::min<std::int64_t>(0, kLast * sx[k]) + std::min<std::int64_t>(0, kLast * sy[k]);
+    hi_off[k] = std::max<std::int64_t>(0, kLast * sx[k]) + std::max<std::int64_t>(0, kLast * sy[k]);
+  }
+  // For the inner blocks: the plane's smallest corner value of a full block
+  // less its value at the first center, less the rounding bound of the
+  // largest magnitude over all the blocks' centers (at the corners of their
+  // rectangle: each |f_k dz_k| is convex).
+  double zoff = 0.0;
+  if (!flat_depth) {
+    const double dzdx = double(sx[1]) * dz1 + double(sx[2]) * dz2, dzdy = double(sy[1]) * dz1 + double(sy[2]) * dz2;
+    zoff = std::min(0.0, kLast * dzdx) + std::min(0.0, kLast * dzdy);
+    const int rx[2] = {gx, std::min(tile.x0 + bx_last * kDepthBlock + kLast, tx1)};
+    const int ry[2] = {gy, std::min(tile.y0 + by_last * kDepthBlock + kLast, ty1)};
+    double mag = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const std::int64_t px = std::int64_t{rx[c & 1]} * kSubpixel + kHalfPixel, py = std::int64_t{ry[c >> 1]} * kSubpixel + kHalfPixel;
+      const double f1 = double(edge_value(t, 1, px, py)), f2 = double(edge_value(t, 2, px, py));
+      mag = std::max(mag, std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2));
+    }
+    zoff -= mag * 0x1p-21;
+  }
   for (int by = by_first; by <= by_last; ++by, row_e[0] += bsy[0], row_e[1] += bsy[1], row_e[2] += bsy[2]) {
     const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
     const int hy = cy1 - cy0;
-    std::int64_t blk[3] = {row_e[0], row_e[1], row_e[2]};
-    for (int bx = bx_first; bx <= bx_last; ++bx, blk[0] += bsx[0], blk[1] += bsx[1], blk[2] += bsx[2]) {
+    int touch0 = bx_first, touch1 = bx_last, in0 = bx_first, in1 = bx_last;
+    for (int k = 0; k < 3; ++k) {
+      keep_nonnegative(touch0, touch1, bx_first, row_e[k] + hi_off[k], bsx[k]);
+      keep_nonnegative(in0, in1, bx_first, row_e[k] + lo_off[k], bsx[k]);
+    }
+    if (touch0 > touch1) continue;
+    const double u1 = double(unbias[1]), u2 = double(unbias[2]);
+    const float* zmax_row = tile.zmax.data() + static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+    const std::int64_t skip = touch0 - bx_first;
+    std::int64_t blk[3] = {row_e[0] + skip * bsx[0], row_e[1] + skip * bsx[1], row_e[2] + skip * bsx[2]};
+    for (int bx = touch0; bx <= touch1; ++bx, blk[0] += bsx[0], blk[1] += bsx[1], blk[2] += bsx[2]) {
+      // Wholly inside: skipped on a lower bound of its depth from the plane at
+      // its first center (the general test below bounds it per corner).
+      if (bx >= in0 && bx <= in1) {
+        const double zl = flat_depth ? z0 : z0 + (double(blk[1]) + u1) * dz1 + (double(blk[2]) + u2) * dz2 + zoff;
+        if (zl >= double(zmax_row[bx])) continue;
+      }
       const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
       const int wx = cx1 - cx0;
       bool outside = false, inside = true;
@@ -488,7 +568,7 @@ template <int L, bool Persp, bool Wide>
         // Only centers that already hold a depth <= zcover <= the piece's: none can pass.
         if ((covered & ~tile.cover[b]) == 0 && zlo >= double(tile.zcover[b])) continue;
       }
-      const bool all_pass = inside && whole && wx + 1 == kDepthBlock && zhi < double(tile.zmin[b]);
+      const bool all_pass = inside && whole && wx + 1 == kDepthBlock && !tile.unblocked && zhi < double(tile.zmin[b]);
       if constexpr (Wide) {
         if (all_pass)
           raster_wide_lanes<L, Persp, true, true>(t, tile, id, block, lane_passes, lane_tested);
@@ -565,11 +645,13 @@ template <int L, bool Persp>
       const std::uint32_t id = piece_id(c, index);
       if (t.micro) {
         fragments += raster_micro<Persp>(t, tile, id);
+        tile.unblocked = true;
         continue;
       }
       Span s;
       if (!clip_span(t, tile, s)) continue;
       const bool blocked = tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels;
+      tile.unblocked |= !blocked;
       if (blocked && t.wide)
         raster_blocked<L, Persp, true>(t, tile, id, s, lane_passes, lane_tested);
       else if (blocked)
@@ -620,6 +702,7 @@ TileFn pick() {
 }  // namespace
 
 void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool perspective_correct) {
+  tile.unblocked = true;
   if (t.micro) {
     tile.fragments += perspective_correct ? raster_micro<true>(t, tile, id) : raster_micro<false>(t, tile, id);
     return;

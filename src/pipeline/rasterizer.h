@@ -32,10 +32,13 @@ struct alignas(64) TileBuffers {
   // depth over a block is provably >= the bound cannot pass there and skips
   // the block.
   std::vector<float> zmax;
-  // A lower bound of the depths each block holds (cleared: 1): a piece whose
-  // depth over a block it covers entirely is provably below it passes at every
-  // center, and is stored without reading the old values.
+  // A lower bound of the depths each block holds (cleared: 1), kept by the
+  // block-by-block path only: a piece whose depth over a block it covers
+  // entirely is provably below it passes at every center, and is stored
+  // without reading the old values. Valid while `unblocked` is false (no
+  // piece was drawn into the tile another way).
   std::vector<float> zmin;
+  bool unblocked = false;
   // Per block, the centers known to hold a depth <= zcover (bit y * 8 + x of
   // the block; 0 = none yet). A piece that covers only such centers of a
   // block and whose depth there is >= zcover cannot pass anywhere in it: this

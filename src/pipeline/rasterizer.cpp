@@ -516,6 +516,7 @@ template <int L, bool Persp, bool Wide>
     if (touch0 > touch1) continue;
     const double u1 = double(unbias[1]), u2 = double(unbias[2]);
     const float* zmax_row = tile.zmax.data() + static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+    const float* zmin_row = tile.zmin.data() + static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
     const std::int64_t skip = touch0 - bx_first;
     std::int64_t blk[3] = {row_e[0] + skip * bsx[0], row_e[1] + skip * bsx[1], row_e[2] + skip * bsx[2]};
     for (int bx = touch0; bx <= touch1; ++bx, blk[0] += bsx[0], blk[1] += bsx[1], blk[2] += bsx[2]) {
@@ -524,6 +525,30 @@ template <int L, bool Persp, bool Wide>
       if (bx >= in0 && bx <= in1) {
         const double zl = flat_depth ? z0 : z0 + (double(blk[1]) + u1) * dz1 + (double(blk[2]) + u2) * dz2 + zoff;
         if (zl >= double(zmax_row[bx])) continue;
+        // A run of full inner blocks a constant-depth piece passes everywhere
+        // (z0 below each one's zmin): stored in one all-pass span.
+        if (flat_depth && !tile.unblocked && hy == kLast) {
+          int run_end = bx;  // last block of the run
+          while (run_end + 1 <= in1 && tile.x0 + (run_end + 1) * kDepthBlock + kLast <= tx1 &&
+                 z0 < double(zmin_row[run_end + 1]))
+            ++run_end;
+          if (z0 < double(zmin_row[bx]) && tile.x0 + bx * kDepthBlock + kLast <= tx1) {
+            const Span run{tile.x0 + bx * kDepthBlock, cy0, tile.x0 + run_end * kDepthBlock + kLast, cy1};
+            if constexpr (Wide)
+              raster_wide_lanes<L, Persp, true, true>(t, tile, id, run, lane_passes, lane_tested);
+            else
+              raster_narrow<L, Persp, true, true>(t, tile, id, run, lane_passes, lane_tested);
+            const std::size_t row_b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+            for (int r = bx; r <= run_end; ++r) {  // every center of these blocks now holds exactly z0
+              tile.zmax[row_b + r] = tile.zmin[row_b + r] = tile.zcover[row_b + r] = t.z0;
+              tile.cover[row_b + r] = ~0ull;
+            }
+            const std::int64_t n = run_end - bx;  // the loop's own step adds the last one
+            blk[0] += n * bsx[0], blk[1] += n * bsx[1], blk[2] += n * bsx[2];
+            bx = run_end;
+            continue;
+          }
+        }
       }
       const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
       const int wx = cx1 - cx0;

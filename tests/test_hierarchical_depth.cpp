@@ -157,17 +157,30 @@ TEST_P(QuadStackWork, SkipsHiddenQuadsFrontToBack) {
 INSTANTIATE_TEST_SUITE_P(Sizes, QuadStackWork, ::testing::Values(200, 1280));
 
 // Copies of a triangle facing the camera have one constant depth: after the
-// first, LESS rejects them all, and the blocks they cover entirely are
-// skipped (the blocks along the edges are still tested).
-TEST(HierarchicalDepth, SkipsCoincidentCopiesInsideTheirBlocks) {
-  RenderSettings rs = settings(Shading::gouraud, 1, 128);
-  Renderer one(rs), many(rs);
-  one.render(coincident(1, false));
-  const std::uint64_t covered = one.stats().fragments_tested;
-  many.render(coincident(500, false));
-  EXPECT_EQ(many.stats().fragments, covered);
-  EXPECT_LT(many.stats().fragments_tested, 500 * covered * 7 / 10)
-      << "the copies should be tested only in the blocks along the triangle's edges";
+// first, LESS rejects them all, and none is tested again: identical copies
+// (an OBJ's repeated `f 1 2 3`) are known to cover what the first covered at
+// its depths; copies whose vertices are listed in another order (so their
+// records differ) are rejected block by block, inside their blocks on the
+// depth bound and along their edges on the covered-centers mask. (Tiles of
+// 64 and 128 pixels: every piece of this triangle is rasterized block by
+// block there; smaller ones are not.)
+TEST(HierarchicalDepth, TestsCoincidentCopiesOnce) {
+  for (bool rotated : {false, true})
+    for (int tile : {64, 128})
+      for (int threads : {1, 2}) {
+        RenderSettings rs = settings(Shading::gouraud, threads, tile);
+        Renderer one(rs), many(rs);
+        one.render(coincident(1, false));
+        const std::uint64_t covered = one.stats().fragments_tested;
+        Scene copies = coincident(500, false);
+        if (rotated)
+          for (std::size_t i = 1; i < copies.mesh.triangles.size(); i += 2) copies.mesh.triangles[i] = {1, 2, 0};
+        many.render(copies);
+        EXPECT_EQ(many.stats().fragments, covered);
+        EXPECT_EQ(many.stats().fragments_tested, covered)
+            << (rotated ? "rotated" : "identical") << " copies, tile " << tile << ", " << threads
+            << " threads: only the first copy should be tested";
+      }
 }
 
 TEST(WorkBudget, RendererStopsOverMaxFragments) {

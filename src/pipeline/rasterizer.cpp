@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -37,6 +38,7 @@ void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int cap
   zmax.assign(blocks, 1.0f);  // the cleared depth
   zmin.assign(blocks, 1.0f);
   unblocked = false;
+  has_last_blocked = false;
   cover.assign(blocks, 0);
   zcover.assign(blocks, 1.0f);
 }
@@ -636,6 +638,14 @@ template <int L, bool Persp, bool Wide>
   }
 }
 
+// True if b covers the same centers as a with the same computed depths:
+// positions, box and depth plane bit for bit (the first 44 bytes of the
+// record) and the same fill rule.
+[[gnu::always_inline]] inline bool same_coverage_and_depth(const TriSetup& a, const TriSetup& b) {
+  static_assert(offsetof(TriSetup, dz2) + sizeof(float) == 44 && offsetof(TriSetup, X) == 0);
+  return a.top_left == b.top_left && std::memcmp(&a, &b, 44) == 0;
+}
+
 [[gnu::always_inline]] inline bool clip_span(const TriSetup& t, const TileBuffers& tile, Span& s) {
   s.px0 = std::max<int>(t.x0, tile.x0), s.px1 = std::min<int>(t.x1, tile.x0 + tile.w - 1);
   s.py0 = std::max<int>(t.y0, tile.y0), s.py1 = std::min<int>(t.y1, tile.y0 + tile.h - 1);
@@ -677,6 +687,11 @@ template <int L, bool Persp>
       if (!clip_span(t, tile, s)) continue;
       const bool blocked = tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels;
       tile.unblocked |= !blocked;
+      if (blocked) {
+        if (tile.has_last_blocked && same_coverage_and_depth(t, tile.last_blocked)) continue;  // cannot pass anywhere
+        tile.last_blocked = t;
+        tile.has_last_blocked = true;
+      }
       if (blocked && t.wide)
         raster_blocked<L, Persp, true>(t, tile, id, s, lane_passes, lane_tested);
       else if (blocked)

@@ -46,6 +46,11 @@ struct alignas(64) TileBuffers {
   // the cleared 1 (coincident copies of one triangle).
   std::vector<std::uint64_t> cover;
   std::vector<float> zcover;
+  // The last piece drawn block by block: a piece with the same positions,
+  // box, fill rule and depth plane covers the same centers with the same
+  // depths, so after it none can pass LESS (an OBJ's repeated `f 1 2 3`).
+  TriSetup last_blocked;
+  bool has_last_blocked = false;
   int blocks_x = 0;
   std::uint64_t fragments = 0;          // depth-test passes
   std::uint64_t tested = 0;             // covered pixel centers depth-tested (the work --max-fragments limits)

@@ -659,6 +659,7 @@ template <int L, bool Persp>
                                                     int tile_index, TileBuffers& tile) {
   std::uint64_t fragments = 0;
   const std::size_t ti = static_cast<std::size_t>(tile_index);
+  bool unblocked = tile.unblocked;  // kept in a register; stored for raster_blocked and at the end
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
     // Per-lane pass and test counts of the lane paths, summed every kFlushPieces
     // pieces: a piece adds at most rows x groups <= 1024 x 256 = 2^18 to a
@@ -680,14 +681,15 @@ template <int L, bool Persp>
       const std::uint32_t id = piece_id(c, index);
       if (t.micro) {
         fragments += raster_micro<Persp>(t, tile, id);
-        tile.unblocked = true;
+        unblocked = true;
         continue;
       }
       Span s;
       if (!clip_span(t, tile, s)) continue;
       const bool blocked = tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels;
-      tile.unblocked |= !blocked;
+      unblocked |= !blocked;
       if (blocked) {
+        tile.unblocked = unblocked;
         if (tile.has_last_blocked && same_coverage_and_depth(t, tile.last_blocked)) continue;  // cannot pass anywhere
         tile.last_blocked = t;
         tile.has_last_blocked = true;
@@ -713,6 +715,7 @@ template <int L, bool Persp>
     if (tile.tested > tile.tested_limit) break;
   }
   tile.fragments += fragments;
+  tile.unblocked = unblocked;
 }
 
 using TileFn = void (*)(const std::vector<SetupChunk>&, std::uint32_t, int, TileBuffers&);

@@ -60,7 +60,7 @@ struct Result {
   double gl_within_2 = 0;  // fraction of pixels covered in both within 2/255
   std::uint64_t gl_mismatch = 0;  // pixels covered in one image only
   double gl_max_abs = 0;          // largest channel error, in 8-bit steps
-  double shadelab_peak_mib = 0;   // the child's peak RSS before llvmpipe ran (0: llvmpipe did not run)
+  double shadelab_peak_mib = 0;   // the child's own peak RSS, without llvmpipe's process (0: llvmpipe did not run)
 };
 
 int g_frames = 30, g_warmup = 5;
@@ -96,27 +96,55 @@ constexpr int kTurn = 5;
 
 #ifdef SHADELAB_HAVE_OSMESA
 // llvmpipe's frames of `c` (same warm-up and frame counts as shadelab's), and
-// its image against shadelab's `frame`. One context per child process: the
-// first sets LP_NUM_THREADS.
+// its image against shadelab's `frame`, in a child process of its own, so
+// that llvmpipe's memory and threads never count in (or run beside) the
+// shadelab rows measured after it; its context is the process' first, so
+// it sets LP_NUM_THREADS.
 void measure_gl(const Scene& scene, const Config& c, const Frame& frame, Result& o) {
-  static std::unique_ptr<bench::GlReference> gl;
-  if (!gl) {
-    gl = std::make_unique<bench::GlReference>(c.width, c.height, c.threads);
-    std::printf("  (llvmpipe context: %s)\n", gl->renderer().c_str());
-    std::fflush(stdout);  // the child leaves by _exit
+  int fds[2];
+  if (pipe(fds) != 0) std::abort();
+  std::fflush(stdout);
+  static bool named = false;  // the context's renderer is printed once
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    bench::GlReference gl(c.width, c.height, c.threads);
+    if (!named) std::printf("  (llvmpipe context: %s)\n", gl.renderer().c_str());
+    std::fflush(stdout);  // this process leaves by _exit
+    gl.load(scene);
+    for (int i = 0; i < g_warmup; ++i) gl.render(c.shading);
+    std::vector<double> ms;
+    for (int i = 0; i < g_frames; ++i) ms.push_back(gl.render(c.shading));
+    Result g;
+    g.gl = true;
+    g.gl_med = median(ms);
+    g.gl_min = *std::min_element(ms.begin(), ms.end());
+    g.gl_max = *std::max_element(ms.begin(), ms.end());
+    const bench::GlAgreement a = bench::compare_with_gl(bench::frame_image(frame), gl.image());
+    g.gl_within_2 = a.within_2;
+    g.gl_mismatch = a.coverage_mismatch;
+    g.gl_max_abs = a.max_abs * 255.0;
+    _exit(write(fds[1], &g, sizeof g) == static_cast<ssize_t>(sizeof g) ? 0 : 1);
   }
-  gl->load(scene);
-  for (int i = 0; i < g_warmup; ++i) gl->render(c.shading);
-  std::vector<double> ms;
-  for (int i = 0; i < g_frames; ++i) ms.push_back(gl->render(c.shading));
+  close(fds[1]);
+  named = true;
+  Result g;
+  std::size_t got = 0;
+  while (got < sizeof g) {
+    const ssize_t n = read(fds[0], reinterpret_cast<char*>(&g) + got, sizeof g - got);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof g || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "llvmpipe child failed\n");
+    return;
+  }
   o.gl = true;
-  o.gl_med = median(ms);
-  o.gl_min = *std::min_element(ms.begin(), ms.end());
-  o.gl_max = *std::max_element(ms.begin(), ms.end());
-  const bench::GlAgreement a = bench::compare_with_gl(bench::frame_image(frame), gl->image());
-  o.gl_within_2 = a.within_2;
-  o.gl_mismatch = a.coverage_mismatch;
-  o.gl_max_abs = a.max_abs * 255.0;
+  o.gl_med = g.gl_med, o.gl_min = g.gl_min, o.gl_max = g.gl_max;
+  o.gl_within_2 = g.gl_within_2, o.gl_mismatch = g.gl_mismatch, o.gl_max_abs = g.gl_max_abs;
 }
 #endif
 
@@ -166,12 +194,13 @@ std::vector<Result> measure(const Scene& scene, const std::vector<Config>& cs) {
     o.shaded = r.stats().pixels_shaded;
   }
 #ifdef SHADELAB_HAVE_OSMESA
-  struct rusage self {};
-  getrusage(RUSAGE_SELF, &self);  // before llvmpipe allocates anything
-  for (Result& o : out) o.shadelab_peak_mib = static_cast<double>(self.ru_maxrss) / 1024.0;
   if (g_gl)
     for (std::size_t k = 0; k < cs.size(); ++k)
       if (cs[k].threads == 2) measure_gl(scene, cs[k], r.render(scene), out[k]);
+  struct rusage self {};
+  getrusage(RUSAGE_SELF, &self);  // this process alone: the llvmpipe processes are its children
+  if (g_gl)
+    for (Result& o : out) o.shadelab_peak_mib = static_cast<double>(self.ru_maxrss) / 1024.0;
 #endif
   return out;
 }
@@ -282,8 +311,8 @@ void table() {
   }
   std::printf("(cpu: median CPU time per frame summed over threads; per-stage columns: medians in ms of wall time,\n"
               " raster/shade split the tile phase by busy time)\n");
-  std::printf("(peak RSS: whole child process that generated the mesh and rendered these rows, measured before\n"
-              " llvmpipe ran in it)\n\n");
+  std::printf("(peak RSS: the child process that generated the mesh and rendered these rows; llvmpipe runs in\n"
+              " a process of its own, not counted)\n\n");
 }
 
 void chart_row(const char* label, double ms, double max_ms) {

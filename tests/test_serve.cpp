@@ -24,6 +24,7 @@
 #include "serve/json_members.h"
 #include "serve/model_dir.h"
 #include "serve/page_assets.h"
+#include "serve/png_stored.h"
 #include "serve/render_queue.h"
 #include "serve/render_request.h"
 #include "shadelab/illumination.h"
@@ -356,6 +357,227 @@ TEST_F(Serve, PngEqualsShadelabRenderOfTheSameScene) {
     EXPECT_EQ(differing, 0) << v.body;
     ++k;
   }
+}
+
+namespace {
+
+// A multipart/form-data answer of POST /api/panels: part name -> bytes.
+std::map<std::string, std::string> form_parts(const httplib::Result& r) {
+  std::map<std::string, std::string> parts;
+  const std::string type = r->get_header_value("Content-Type");
+  const std::string prefix = "multipart/form-data; boundary=";
+  EXPECT_EQ(type.rfind(prefix, 0), 0u) << type;
+  if (type.rfind(prefix, 0) != 0) return parts;
+  const std::string delimiter = "--" + type.substr(prefix.size());
+  const std::string& b = r->body;
+  std::size_t at = b.find(delimiter);
+  while (at != std::string::npos && b.compare(at + delimiter.size(), 2, "--") != 0) {
+    const std::size_t head = at + delimiter.size() + 2, body = b.find("\r\n\r\n", head);
+    if (body == std::string::npos) break;
+    const std::string headers = b.substr(head, body - head);
+    const std::size_t name = headers.find("name=\"") + 6;
+    const std::size_t next = b.find("\r\n" + delimiter, body + 4);
+    if (next == std::string::npos) break;
+    parts[headers.substr(name, headers.find('"', name) - name)] = b.substr(body + 4, next - body - 4);
+    at = next + 2;
+  }
+  return parts;
+}
+
+// The /api/render body of one panel of a /api/panels body.
+std::string panel_body(json scene, const json& panel) {
+  scene.erase("panels");
+  if (panel.contains("mode")) scene["shading"]["mode"] = panel["mode"];
+  if (panel.contains("output")) scene["output"] = panel["output"];
+  return scene.dump();
+}
+
+}  // namespace
+
+// Every panel of a batch is the /api/render of its own body: the same pixels
+// (the batch's PNGs are stored, not compressed, so the bytes differ) and the
+// same numbers in its headers.
+TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
+  const std::vector<json> batches = {
+      json::parse(scene_body("flat", R"(, "shape": "sphere:0,0,0,1", "level": 10, "panels": [{"mode": "flat"},
+          {"mode": "gouraud"}, {"mode": "phong"}, {"mode": "phong", "output": "exact"}, {"mode": "flat", "output": "heatmap"},
+          {"mode": "gouraud", "output": "heatmap"}, {"mode": "phong", "output": "heatmap"}])")),
+      json::parse(scene_body("phong", R"(, "model": "cube.obj", "panels": [{"mode": "flat"}, {"mode": "gouraud"}, {}])")),
+      json::parse(scene_body("mask", R"(, "shape": "torus:0,0,0,1,0.35", "heatmap_scale": 0.5, "panels": [{},
+          {"output": "exact"}, {"output": "heatmap"}])")),
+  };
+  for (const std::size_t cache : {std::size_t{0}, std::size_t{64} << 20}) {
+    shadelab::serve::ServeLimits l = small_limits();
+    l.cache_bytes = cache;
+    TestServer s(models.string(), l);
+    auto c = s.client();
+    int k = 0;
+    for (const json& batch : batches) {
+      const auto r = c.Post("/api/panels", batch.dump(), "application/json");
+      ASSERT_TRUE(r);
+      ASSERT_EQ(r->status, 200) << batch.dump() << " -> " << r->body;
+      EXPECT_NE(r->get_header_value("Server-Timing").find("exact;dur="), std::string::npos);
+      std::map<std::string, std::string> parts = form_parts(r);
+      ASSERT_EQ(parts.size(), batch["panels"].size() + 1);
+      const json meta = json::parse(parts["panels"])["panels"];
+      ASSERT_EQ(meta.size(), batch["panels"].size());
+      for (std::size_t i = 0; i < meta.size(); ++i) {
+        const std::string body = panel_body(batch, batch["panels"][i]);
+        const auto one = c.Post("/api/render", body, "application/json");
+        ASSERT_TRUE(one);
+        ASSERT_EQ(one->status, 200) << body << " -> " << one->body;
+        const std::string tag = std::to_string(cache) + "-" + std::to_string(k) + "-" + std::to_string(i);
+        const shadelab::Image mine = decode_png(parts["panel" + std::to_string(i)], dir / ("batch" + tag + ".png"));
+        const shadelab::Image ref = decode_png(one->body, dir / ("one" + tag + ".png"));
+        ASSERT_EQ(mine.width, ref.width) << body;
+        ASSERT_EQ(mine.height, ref.height) << body;
+        EXPECT_TRUE(mine.rgb == ref.rgb) << "panel " << i << " is not the render of " << body;
+        for (const auto& [key, value] : meta[i]["headers"].items())
+          if (key != "X-Shadelab-Ms") EXPECT_EQ(value, one->get_header_value(key)) << key << " of " << body;
+        for (const char* key : {"X-Shadelab-Triangles", "X-Shadelab-Mode", "X-Shadelab-Size", "X-Shadelab-Eye"})
+          EXPECT_TRUE(meta[i]["headers"].contains(key)) << key;
+      }
+      ++k;
+    }
+  }
+}
+
+TEST_F(Serve, PanelsErrorsAreJsonAndNameTheProblem) {
+  TestServer s(models.string(), small_limits());
+  auto c = s.client();
+  const std::string shape = R"({"image": {"width": 32, "height": 24}, "shape": "sphere:0,0,0,1", )";
+  struct Case {
+    std::string body;
+    int status;
+    std::string says;
+  };
+  std::string seventeen = R"("panels": [{})";
+  for (int i = 1; i < 17; ++i) seventeen += ", {}";
+  seventeen += "]}";
+  const std::vector<Case> cases = {
+      {R"({"image": {"width": 32, "height": 24}})", 400, "panels is missing"},
+      {shape + R"("panels": {"mode": "flat"}})", 400, "array"},
+      {shape + R"("panels": []})", 400, "1 to 16"},
+      {shape + seventeen, 400, "got 17 panels"},
+      {shape + R"("panels": ["flat"]})", 400, "panels[0] must be an object"},
+      {shape + R"("panels": [{}, {"mdoe": "flat"}]})", 400, "panels[1]"},
+      {shape + R"("panels": [{"mdoe": "flat"}]})", 400, "did you mean 'mode'"},
+      {shape + R"("panels": [{"mode": "flot"}]})", 400, "did you mean 'flat'"},
+      {shape + R"("panels": [{"mode": 3}]})", 400, "panels[0].mode"},
+      {shape + R"("panels": [{"output": "exacct"}]})", 400, "did you mean 'exact'"},
+      {R"({"panels": [{"output": "heatmap"}]})", 400, "needs \"shape\""},
+      {shape + R"("output": "exact", "panels": [{}]})", 400, "per panel"},
+      {shape + R"("panels": [{}], "panels": [{}]})", 400, "twice"},
+      {"{\n\"image\": {\"width\": 32,},\n\"panels\": [{}]\n}", 400, "request:2"},
+      {R"({"lihgts": [], "panels": [{}]})", 400, "did you mean 'lights'"},
+      {R"({"shading": {"mode": "phong"}, "shading": {"mode": "flat"}, "panels": [{}]})", 400, "shading"},
+      {shape + R"("level": 2, "panels": [{}]})", 400, "level"},
+      {R"({"model": "../outside/secret.obj", "panels": [{}]})", 400, "model"},
+      {R"({"model": "cub.obj", "panels": [{}]})", 400, "did you mean 'cube.obj'"},
+      {"[1, 2]", 400, "object"},
+      {R"({"image": {"width": 4000, "height": 10}, "panels": [{}]})", 413, "limit"},
+      {R"({"shape": "sphere:0,0,0,1", "level": 512, "panels": [{}]})", 413, "triangles"},
+      {R"({"image": {"width": 16, "height": 16}, "lights": [{"type": "area", "center": [0, 3, 0], "u": [1, 0, 0],
+          "v": [0, 0, 1], "samples": [64, 64]}], "panels": [{}]})", 413, "lights"},
+  };
+  for (const Case& k : cases) {
+    const auto r = c.Post("/api/panels", k.body, "application/json");
+    ASSERT_TRUE(r) << k.body;
+    EXPECT_EQ(r->status, k.status) << k.body << " -> " << r->body;
+    EXPECT_NE(error_of(r).find(k.says), std::string::npos) << k.body << " -> " << r->body;
+  }
+  const auto big = c.Post("/api/panels", std::string(20 * 1024, ' ') + "{}", "application/json");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 413);
+  error_of(big);
+  const auto wrong_method = c.Get("/api/panels");
+  ASSERT_TRUE(wrong_method);
+  EXPECT_EQ(wrong_method->status, 405);
+  EXPECT_NE(error_of(wrong_method).find("POST"), std::string::npos);
+}
+
+TEST_F(Serve, PanelsFullQueueAndSpentTimeBudgetAnswer503AtOnce) {
+  const std::string body = scene_body("flat", R"(, "shape": "sphere:0,0,0,1", "panels": [{}, {"output": "exact"}])");
+  {
+    TestServer s("", small_limits(), 0);
+    const auto held = s.queue.acquire(std::chrono::steady_clock::now());
+    ASSERT_TRUE(held);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = s.client().Post("/api/panels", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 503);
+    EXPECT_NE(error_of(r).find("busy"), std::string::npos);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  }
+  {
+    shadelab::serve::ServeLimits l = small_limits();
+    l.time_budget = std::chrono::milliseconds(200);
+    TestServer s("", l, 4);
+    const auto held = s.queue.acquire(std::chrono::steady_clock::now());
+    ASSERT_TRUE(held);
+    const auto r = s.client().Post("/api/panels", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 503);
+    EXPECT_NE(error_of(r).find("busy"), std::string::npos);
+  }
+}
+
+// Concurrent batches (each one queue slot) and single renders of the same
+// views: every answer 200 or 503, every 200 the serial answer.
+TEST_F(Serve, ConcurrentPanelsAre200Or503AndMatchSerialAnswers) {
+  shadelab::serve::ServeLimits l = small_limits();
+  l.time_budget = std::chrono::milliseconds(60000);
+  std::vector<std::pair<std::string, std::string>> requests;  // endpoint, body
+  for (int shininess : {10, 40, 80})
+    requests.emplace_back("/api/panels", scene_body("flat", R"(, "shape": "sphere:0,0,0,1", "level": 10, "panels": [{"mode": "flat"},
+        {"mode": "phong"}, {"output": "exact"}, {"mode": "flat", "output": "heatmap"}, {"mode": "phong", "output": "heatmap"}])", shininess));
+  requests.emplace_back("/api/render", scene_body("phong", R"(, "shape": "sphere:0,0,0,1", "level": 10, "output": "heatmap")", 40));
+  // An answer's images: the PNG, or each panel's (the part "panels" also
+  // carries each render's time, which differs between servers).
+  auto images = [](const std::string& path, const httplib::Result& r) {
+    std::map<std::string, std::string> out = path == "/api/panels" ? form_parts(r) : std::map<std::string, std::string>{{"png", r->body}};
+    out.erase("panels");
+    return out;
+  };
+  std::vector<std::map<std::string, std::string>> serial;
+  {
+    TestServer ref("", l, 16);
+    for (const auto& [path, body] : requests) {
+      const auto r = ref.client().Post(path, body, "application/json");
+      ASSERT_TRUE(r);
+      ASSERT_EQ(r->status, 200) << r->body;
+      serial.push_back(images(path, r));
+    }
+  }
+  TestServer s("", l, 8);
+  constexpr int kRequests = 40;
+  std::vector<int> status(kRequests, -1);
+  std::vector<std::map<std::string, std::string>> answer(kRequests);
+  std::vector<std::string> error(kRequests);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kRequests; ++i)
+    threads.emplace_back([&, i] {
+      const auto& [path, body] = requests[i % requests.size()];
+      const auto r = s.client().Post(path, body, "application/json");
+      if (!r) return;
+      status[i] = r->status;
+      if (r->status == 200) answer[i] = images(path, r);
+      else error[i] = r->body;
+    });
+  for (auto& t : threads) t.join();
+  int ok = 0;
+  for (int i = 0; i < kRequests; ++i) {
+    if (status[i] == 200) {
+      ++ok;
+      EXPECT_TRUE(answer[i] == serial[i % requests.size()]) << "request " << i << " got other images";
+    } else {
+      EXPECT_EQ(status[i], 503) << "request " << i << ": " << error[i];
+    }
+  }
+  EXPECT_GT(ok, 0);
+  const auto after = s.client().Get("/api/models");
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->status, 200);
 }
 
 // Run without the frame cache (every request renders) and with it (requests

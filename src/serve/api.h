@@ -1,10 +1,14 @@
 // The server's API, independent of HTTP: each call takes the request text
 // and gives the status, content type, body and headers to answer with.
 //   POST /api/render  scene JSON (+ render_request.h's keys) -> image/png
+//   POST /api/panels  the same scene + "panels": [{mode, output}, ...] -> JSON
+//                     of every panel's PNG (base64) and headers, rendered in
+//                     one queue slot: the page's whole state in one request
 //   GET  /api/models  the models of --models DIR, the illumination models
 //                     and their parameters, the shapes, the limits -> JSON
 // Errors are {"error": "..."} with 400 (bad parameter), 413 (over a size
-// limit) or 503 (queue full, time budget spent).
+// limit) or 503 (queue full, time budget spent). Renders answer with a
+// Server-Timing header: where the request's time went, per stage.
 #pragma once
 #include <chrono>
 #include <string>
@@ -26,6 +30,7 @@ struct ServeLimits {
   int max_lights = 256;                      // lights of a scene, an area light counting its samples
   std::chrono::milliseconds time_budget{10000};  // per request, waiting included
   std::size_t cache_bytes = 64u << 20;       // recent frames kept (frame_cache.h); 0: none
+  int max_panels = 16;                       // panels of one POST /api/panels
 
   static Limits server_scene_limits() {
     Limits l;
@@ -49,6 +54,7 @@ class Api {
  public:
   Api(ModelDir models, ServeLimits limits, int threads, RenderQueue& queue);
   ApiReply render(const std::string& body) const;
+  ApiReply panels(const std::string& body) const;
   ApiReply models() const;
   const ServeLimits& limits() const { return limits_; }
 

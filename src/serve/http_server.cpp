@@ -106,9 +106,10 @@ HttpServer::HttpServer(const Api& api, int http_threads) : impl_(new Impl{api, {
   }
   s.Get("/api/models", [this](const httplib::Request&, httplib::Response& res) { send(res, impl_->api.models()); });
   s.Post("/api/render", [this](const httplib::Request& req, httplib::Response& res) { send(res, impl_->api.render(req.body)); });
+  s.Post("/api/panels", [this](const httplib::Request& req, httplib::Response& res) { send(res, impl_->api.panels(req.body)); });
   // Known paths with the wrong method.
-  for (const char* path : {"/api/render"}) s.Get(path, [](const httplib::Request&, httplib::Response& res) {
-    send_error(res, 405, "/api/render takes POST with a JSON body");
+  for (const std::string path : {"/api/render", "/api/panels"}) s.Get(path, [path](const httplib::Request&, httplib::Response& res) {
+    send_error(res, 405, path + " takes POST with a JSON body");
   });
   for (const char* path : {"/api/models"}) s.Post(path, [](const httplib::Request&, httplib::Response& res) {
     send_error(res, 405, "/api/models takes GET");

@@ -3,6 +3,7 @@
 //   GET /, /index.html, /app.js, /style.css   the compiled-in page
 //   GET /api/models                           Api::models
 //   POST /api/render                          Api::render
+//   POST /api/panels                          Api::panels
 #pragma once
 #include <memory>
 #include <string>

@@ -17,22 +17,28 @@ const steps = [];  // [control, step] for docs/serve.md
 
 async function main() {
   const server = await startServer(shadelab, ["--threads", "2"]);
-  const { browser, page, problems } = await openPage(server.url);
+  const { browser, page, problems, posts } = await openPage(server.url);
   let current = [];
   const settled = () => page.waitForFunction(() => window.shadelab && window.shadelab.settled(), { timeout: 90000, polling: 50 });
 
-  // One step: do `act`, wait for the page to catch up, check every panel
-  // against the API, then the step's own expectations.
+  // One step: do `act`, wait for the page to catch up, check that the page
+  // asked for its panels only through POST /api/panels (one request per
+  // state), every panel against the API's /api/render of its own request,
+  // then the step's own expectations.
   async function step(control, name, act, check, { mustChange = "mesh" } = {}) {
     const before = current;
+    const mark = posts.length;
     await act();
     await new Promise((r) => setTimeout(r, 30));
     await settled();
+    const sent = posts.slice(mark);
+    assert.ok(sent.every((p) => p === "/api/panels"), name + ": the page sent " + sent.join(", ") + ", not only /api/panels");
+    if (mustChange) assert.ok(sent.length >= 1, name + ": the page sent no /api/panels request");
     const status = await page.$eval("#status", (s) => (s.className === "error" ? s.textContent : ""));
     assert.strictEqual(status, "", name + ": the page shows an error");
     current = await panels(page);
     for (const p of current)
-      assert.strictEqual(p.hash, await apiHash(server.url, p.request), name + ": the " + p.kind + " " + p.mode + " panel is not the API's render of its request");
+      assert.strictEqual(p.hash, await apiHash(page, p.request), name + ": the " + p.kind + " " + p.mode + " panel is not the API's render of its request");
     if (mustChange && before.length === current.length) {
       const kinds = mustChange === "all" ? null : mustChange.split(",");
       current.forEach((p, i) => {

@@ -1,8 +1,9 @@
 // shadelab serve: the page. One state object, kept in the URL (#...), turned
-// into one POST /api/render body per panel; panels update together when every
-// panel of a state has arrived, and while a state is in flight newer changes
-// only mark it stale: the next request is for the latest state, never for the
-// ones in between (no queue of stale renders piles up on the server).
+// into one POST /api/panels request for all its panels (each panel's image is
+// the /api/render of its own request); panels update together, and while a
+// state is in flight newer changes only mark it stale: the next request is
+// for the latest state, never for the ones in between (no queue of stale
+// renders piles up on the server).
 "use strict";
 
 const MODES = ["flat", "gouraud", "phong"];
@@ -24,7 +25,9 @@ let inFlight = false, stale = false, inputTime = 0;
 let shownState = null;    // the encoded state the panels show
 let shownCamera = null;   // the camera the server resolved for them: {eye, target, near, far} as text
 const shown = [];         // what the panels display: {label, request, blobUrl, headers}
-const stats = { generations: 0, latencies: [], errors: 0 };
+// For tests and the latency benchmark: per shown state, the input-to-panels
+// time and its stages (performance.now() marks, the server's Server-Timing).
+const stats = { generations: 0, latencies: [], timings: [], errors: 0 };
 const el = (id) => document.getElementById(id);
 
 // ---------- state <-> URL ----------
@@ -109,17 +112,42 @@ function panelsFor(s) {
   return [...mesh, exact, ...heat];
 }
 
-async function renderOne(panel) {
-  const res = await fetch("/api/render", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(panel.request) });
+// "name;dur=1.5, ..." (the Server-Timing header) -> {name: 1.5, ...}
+function serverTiming(text) {
+  const out = {};
+  for (const part of (text || "").split(",")) {
+    const m = part.trim().match(/^([\w-]+);dur=([\d.]+)$/);
+    if (m) out[m[1]] = Number(m[2]);
+  }
+  return out;
+}
+
+// Every panel of a state in one POST /api/panels: the scene once, each
+// panel's mode and output; each image is the /api/render of its panel's request.
+async function renderPanels(panels, timing) {
+  const body = structuredClone(panels[0].request);
+  delete body.output;
+  body.panels = panels.map((p) => ({ mode: p.request.shading.mode, output: p.kind }));
+  timing.issued = performance.now();
+  const res = await fetch("/api/panels", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
   if (!res.ok) {
     let msg = res.statusText;
     try { msg = (await res.json()).error; } catch (e) { /* not JSON */ }
     throw new Error(res.status + ": " + msg);
   }
-  const h = (k) => res.headers.get("X-Shadelab-" + k);
-  return { ...panel, blob: await res.blob(), triangles: Number(h("Triangles")), ms: Number(h("Ms")),
-           rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target"),
-           near: h("Near"), far: h("Far") };
+  timing.server = serverTiming(res.headers.get("Server-Timing"));
+  // multipart/form-data: part "panels" the JSON of each panel's headers, "panelK" its PNG.
+  const form = await res.formData();
+  timing.received = performance.now();
+  const meta = JSON.parse(form.get("panels")).panels;
+  const results = panels.map((panel, k) => {
+    const headers = meta[k].headers, h = (key) => headers["X-Shadelab-" + key] ?? null;
+    return { ...panel, blob: form.get("panel" + k), triangles: Number(h("Triangles")), ms: Number(h("Ms")),
+             rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target"),
+             near: h("Near"), far: h("Far") };
+  });
+  timing.blobs = performance.now();
+  return results;
 }
 
 function caption(p, all) {
@@ -139,16 +167,25 @@ async function update() {
   history.replaceState(null, "", "#" + encodeState(s));
   updateCommand(s);
   try {
-    const results = await Promise.all(panelsFor(s).map(renderOne));
+    const timing = { input: t0 };
+    const results = await renderPanels(panelsFor(s), timing);
     const urls = results.map((r) => URL.createObjectURL(r.blob));
-    await Promise.all(urls.map((u) => new Promise((ok, bad) => { const i = new Image(); i.onload = ok; i.onerror = bad; i.src = u; })));
+    const imgs = urls.map((u) => Object.assign(new Image(), { src: u }));
+    await Promise.all(imgs.map((i) => i.decode()));
+    timing.decoded = performance.now();
     if (!framed && results[0].eye) framed = { eye: results[0].eye.split(",").map(Number), target: results[0].target.split(",").map(Number) };
-    showPanels(results, urls);
+    showPanels(results, urls, imgs);
     shownState = encodeState(s);
     shownCamera = { eye: results[0].eye, target: results[0].target, near: results[0].near, far: results[0].far };
     updateCommand(s);
     stats.generations++;
-    stats.latencies.push(performance.now() - t0);
+    timing.shown = performance.now();
+    // The request's own marks: first byte and last byte of the answer.
+    const entry = performance.getEntriesByName(new URL("/api/panels", location.href).href).at(-1);
+    if (entry) Object.assign(timing, { requestStart: entry.requestStart, responseStart: entry.responseStart, responseEnd: entry.responseEnd });
+    performance.clearResourceTimings();
+    stats.latencies.push(timing.shown - t0);
+    stats.timings.push(timing);
     setStatus(results.length + " panels · " + results.reduce((a, r) => a + r.ms, 0).toFixed(1) + " ms of rendering", false);
   } catch (e) {
     stats.errors++;
@@ -159,7 +196,7 @@ async function update() {
   else document.body.dataset.idle = String(stats.generations + stats.errors);
 }
 
-function showPanels(results, urls) {
+function showPanels(results, urls, imgs) {
   for (const old of shown) URL.revokeObjectURL(old.blobUrl);
   shown.length = 0;
   const box = el("panels");
@@ -167,8 +204,7 @@ function showPanels(results, urls) {
   results.forEach((r, k) => {
     const fig = document.createElement("figure");
     fig.className = r.kind === "heatmap" ? "heat" : "";
-    const img = document.createElement("img");
-    img.src = urls[k];
+    const img = imgs[k];
     img.alt = r.kind + " " + r.mode;
     img.dataset.kind = r.kind;
     img.dataset.mode = r.mode;

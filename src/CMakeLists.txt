@@ -104,6 +104,7 @@ add_library(shadelab_serve STATIC
   serve/api.cpp
   serve/http_server.cpp
   serve/png_stored.cpp
+  serve/multipart_form.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 )
 target_include_directories(shadelab_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

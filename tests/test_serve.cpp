@@ -214,6 +214,7 @@ TEST_F(Serve, EveryErrorStatusIsJsonAndNamesTheProblem) {
       {R"({"image": {"width": 4000, "height": 10}})", 413, "limit"},
       {R"({"shape": "sphere:0,0,0,1", "level": 512, "image": {"width": 64, "height": 48}})", 413, "triangles"},
       {"[1, 2]", 400, "object"},
+      {R"({"shape": tru})", 400, "not valid JSON"},
       {R"({"image": {"width": 16, "height": 16}, "lights": [{"type": "area", "center": [0, 3, 0], "u": [1, 0, 0],
           "v": [0, 0, 1], "samples": [64, 64]}]})", 413, "lights"},
   };
@@ -421,6 +422,13 @@ TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
       ASSERT_EQ(parts.size(), batch["panels"].size() + 1);
       const json meta = json::parse(parts["panels"])["panels"];
       ASSERT_EQ(meta.size(), batch["panels"].size());
+      // "bytes": where each PNG lies, counted from the end of the part "panels".
+      const std::string boundary = r->get_header_value("Content-Type").substr(r->get_header_value("Content-Type").find('=') + 1);
+      const std::size_t meta_end = r->body.find("\r\n--" + boundary, r->body.find("\r\n\r\n"));
+      for (std::size_t i = 0; i < meta.size(); ++i) {
+        const std::size_t begin = meta[i]["bytes"][0], end = meta[i]["bytes"][1];
+        EXPECT_TRUE(r->body.substr(meta_end + begin, end - begin) == parts["panel" + std::to_string(i)]) << "bytes of panel " << i;
+      }
       for (std::size_t i = 0; i < meta.size(); ++i) {
         const std::string body = panel_body(batch, batch["panels"][i]);
         const auto one = c.Post("/api/render", body, "application/json");
@@ -432,8 +440,10 @@ TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
         ASSERT_EQ(mine.width, ref.width) << body;
         ASSERT_EQ(mine.height, ref.height) << body;
         EXPECT_TRUE(mine.rgb == ref.rgb) << "panel " << i << " is not the render of " << body;
-        for (const auto& [key, value] : meta[i]["headers"].items())
-          if (key != "X-Shadelab-Ms") EXPECT_EQ(value, one->get_header_value(key)) << key << " of " << body;
+        for (const auto& [key, value] : meta[i]["headers"].items()) {
+          if (key == "X-Shadelab-Ms") continue;  // the render's time: the same frame, but timed when it was made
+          EXPECT_EQ(value, one->get_header_value(key)) << key << " of " << body;
+        }
         for (const char* key : {"X-Shadelab-Triangles", "X-Shadelab-Mode", "X-Shadelab-Size", "X-Shadelab-Eye"})
           EXPECT_TRUE(meta[i]["headers"].contains(key)) << key;
       }
@@ -468,6 +478,7 @@ TEST_F(Serve, PanelsErrorsAreJsonAndNameTheProblem) {
       {R"({"panels": [{"output": "heatmap"}]})", 400, "needs \"shape\""},
       {shape + R"("output": "exact", "panels": [{}]})", 400, "per panel"},
       {shape + R"("panels": [{}], "panels": [{}]})", 400, "twice"},
+      {shape + R"("panels": [tru]})", 400, "not valid JSON"},
       {"{\n\"image\": {\"width\": 32,},\n\"panels\": [{}]\n}", 400, "request:2"},
       {R"({"lihgts": [], "panels": [{}]})", 400, "did you mean 'lights'"},
       {R"({"shading": {"mode": "phong"}, "shading": {"mode": "flat"}, "panels": [{}]})", 400, "shading"},
@@ -476,7 +487,7 @@ TEST_F(Serve, PanelsErrorsAreJsonAndNameTheProblem) {
       {R"({"model": "cub.obj", "panels": [{}]})", 400, "did you mean 'cube.obj'"},
       {"[1, 2]", 400, "object"},
       {R"({"image": {"width": 4000, "height": 10}, "panels": [{}]})", 413, "limit"},
-      {R"({"shape": "sphere:0,0,0,1", "level": 512, "panels": [{}]})", 413, "triangles"},
+      {shape + R"("level": 512, "panels": [{}]})", 413, "triangles"},
       {R"({"image": {"width": 16, "height": 16}, "lights": [{"type": "area", "center": [0, 3, 0], "u": [1, 0, 0],
           "v": [0, 0, 1], "samples": [64, 64]}], "panels": [{}]})", 413, "lights"},
   };

@@ -8,9 +8,7 @@
 #include <exception>
 #include <functional>
 #include <optional>
-#include <random>
 #include <string_view>
-#include <tuple>
 #include <thread>
 #include <variant>
 
@@ -18,6 +16,7 @@
 
 #include "serve/frame_cache.h"
 #include "serve/http_error.h"
+#include "serve/multipart_form.h"
 #include "serve/png_stored.h"
 #include "serve/render_request.h"
 #include "shadelab/contact_sheet.h"
@@ -269,42 +268,6 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
     if (e) std::rethrow_exception(e);
 }
 
-// A multipart/form-data body (RFC 7578), which the page's fetch() reads with
-// Response.formData(): the parts' bytes as they are, no base64. Returns the
-// Content-Type (with a boundary found in no part) and the body.
-struct FormPart {
-  std::string name, filename, content_type;
-  const void* data;
-  std::size_t size;
-};
-std::pair<std::string, std::string> multipart_form(const std::vector<FormPart>& parts) {
-  std::random_device random;
-  std::string boundary;
-  auto in_a_part = [&] {
-    for (const FormPart& p : parts)
-      if (std::string_view(static_cast<const char*>(p.data), p.size).find(boundary) != std::string_view::npos) return true;
-    return false;
-  };
-  do {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "shadelab-%08x%08x%08x", random(), random(), random());
-    boundary = buf;
-  } while (in_a_part());
-  std::size_t total = 0;
-  for (const FormPart& p : parts) total += p.size + 200;
-  std::string body;
-  body.reserve(total);
-  for (const FormPart& p : parts) {
-    body += "--" + boundary + "\r\nContent-Disposition: form-data; name=\"" + p.name + "\"";
-    if (!p.filename.empty()) body += "; filename=\"" + p.filename + "\"";
-    body += "\r\nContent-Type: " + p.content_type + "\r\n\r\n";
-    body.append(static_cast<const char*>(p.data), p.size);
-    body += "\r\n";
-  }
-  body += "--" + boundary + "--\r\n";
-  return {"multipart/form-data; boundary=" + boundary, std::move(body)};
-}
-
 void check_body(const std::string& body, const ServeLimits& limits) {
   if (body.size() > limits.max_body_bytes)
     throw HttpError(413, "the request body is " + std::to_string(body.size()) + " bytes; the limit is " +
@@ -372,7 +335,8 @@ ApiReply Api::render(const std::string& body) const {
   try {
     Stages st;
     check_body(body, limits_);
-    const Prepared p = prepare(parse_render_request(body, models_, limits_.max_level), json::parse(body), limits_, threads_);
+    RenderRequest req = parse_render_request(body, models_, limits_.max_level);  // before json::parse: it names a syntax error
+    const Prepared p = prepare(std::move(req), json::parse(body), limits_, threads_);
     st.parse = ms_since(t_start);
 
     auto t0 = Clock::now();
@@ -439,22 +403,29 @@ ApiReply Api::panels(const std::string& body) const {
     });
     st.finish = ms_since(t0);
 
-    // Part "panels": the JSON list of each panel's headers; part "panelK": its PNG.
-    json meta = json::array();
+    // Part "panels": each panel's headers and where its PNG lies in the
+    // body ("bytes": [begin, end) from the end of this part); part "panelK": its PNG.
     std::vector<FormPart> parts(1);
     for (std::size_t i = 0; i < images.size(); ++i) {
       st.heatmap += images[i].heatmap_ms;
       st.encode += images[i].encode_ms;
+      const std::string name = "panel" + std::to_string(i);
+      parts.push_back({name, name + ".png", "image/png",
+                       std::string_view(reinterpret_cast<const char*>(images[i].png.data()), images[i].png.size())});
+    }
+    const auto ranges = ranges_after_first(parts);
+    json meta = json::array();
+    for (std::size_t i = 0; i < images.size(); ++i) {
       json headers = json::object();
       for (const auto& [k, v] : images[i].headers) headers[k] = v;
-      meta.push_back({{"headers", headers}});
-      const std::string name = "panel" + std::to_string(i);
-      parts.push_back({name, name + ".png", "image/png", images[i].png.data(), images[i].png.size()});
+      meta.push_back({{"headers", headers}, {"bytes", {ranges[i].first, ranges[i].second}}});
     }
     const std::string meta_text = json{{"panels", meta}}.dump();
-    parts[0] = {"panels", "", "application/json", meta_text.data(), meta_text.size()};
+    parts[0] = {"panels", "", "application/json", meta_text};
+    MultipartForm form = multipart_form(parts);
     ApiReply reply;
-    std::tie(reply.content_type, reply.body) = multipart_form(parts);
+    reply.content_type = std::move(form.content_type);
+    reply.body = std::move(form.body);
     reply.headers.emplace_back("Server-Timing", server_timing(st));
     return reply;
   } catch (...) {

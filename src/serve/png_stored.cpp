@@ -8,24 +8,34 @@
 namespace shadelab::serve {
 namespace {
 
-// CRC-32 of the PNG chunks (ISO 3309, polynomial 0xEDB88320).
-const std::array<std::uint32_t, 256>& crc_table() {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
+// CRC-32 of the PNG chunks (ISO 3309, polynomial 0xEDB88320), four bytes
+// a step ("slicing by 4": t[k][n] is the CRC of byte n followed by k zeros).
+using CrcTables = std::array<std::array<std::uint32_t, 256>, 4>;
+const CrcTables& crc_tables() {
+  static const CrcTables tables = [] {
+    CrcTables t{};
     for (std::uint32_t n = 0; n < 256; ++n) {
       std::uint32_t c = n;
       for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
+      t[0][n] = c;
     }
+    for (std::uint32_t n = 0; n < 256; ++n)
+      for (int k = 1; k < 4; ++k) t[k][n] = t[0][t[k - 1][n] & 0xFF] ^ (t[k - 1][n] >> 8);
     return t;
   }();
-  return table;
+  return tables;
 }
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
-  const auto& t = crc_table();
+  const CrcTables& t = crc_tables();
   std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i) c = t[(c ^ data[i]) & 0xFF] ^ (c >> 8);
+  std::size_t i = 0;
+  for (; i + 4 <= size; i += 4) {
+    c ^= static_cast<std::uint32_t>(data[i]) | static_cast<std::uint32_t>(data[i + 1]) << 8 |
+         static_cast<std::uint32_t>(data[i + 2]) << 16 | static_cast<std::uint32_t>(data[i + 3]) << 24;
+    c = t[3][c & 0xFF] ^ t[2][(c >> 8) & 0xFF] ^ t[1][(c >> 16) & 0xFF] ^ t[0][c >> 24];
+  }
+  for (; i < size; ++i) c = t[0][(c ^ data[i]) & 0xFF] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 
@@ -65,39 +75,40 @@ std::vector<std::uint8_t> encode_png_stored(int width, int height, const std::ve
   std::uint8_t* z = o + 8;
   *z++ = 0x78;  // deflate, 32 KiB window
   *z++ = 0x01;  // no dictionary; (0x78 << 8 | 0x01) % 31 == 0
-  std::uint32_t a = 1, b = 0;  // Adler-32 of the payload
-  std::size_t left_in_block = 0, written = 0, since_reduce = 0;
-  auto put = [&](std::uint8_t v) {
-    if (left_in_block == 0) {  // a stored block's header: BFINAL, BTYPE 00, LEN, NLEN
-      const std::size_t n = std::min(kBlock, raw_size - written);
-      *z++ = written + n == raw_size ? 1 : 0;
-      *z++ = static_cast<std::uint8_t>(n);
-      *z++ = static_cast<std::uint8_t>(n >> 8);
-      *z++ = static_cast<std::uint8_t>(~n);
-      *z++ = static_cast<std::uint8_t>(~n >> 8);
-      left_in_block = n;
-    }
-    *z++ = v;
-    --left_in_block;
-    ++written;
-    b += (a += v);
-    if (++since_reduce == 5552) {  // zlib's NMAX: b stays below 2^32
-      a %= 65521;
-      b %= 65521;
-      since_reduce = 0;
+  // The rows' bytes go straight into the stored blocks; a row may straddle two.
+  std::vector<std::uint8_t> line(row);
+  std::size_t left_in_block = 0, written = 0;
+  auto put = [&](const std::uint8_t* data, std::size_t n) {
+    while (n) {
+      if (left_in_block == 0) {  // a stored block's header: BFINAL, BTYPE 00, LEN, NLEN
+        const std::size_t size = std::min(kBlock, raw_size - written);
+        *z++ = written + size == raw_size ? 1 : 0;
+        *z++ = static_cast<std::uint8_t>(size);
+        *z++ = static_cast<std::uint8_t>(size >> 8);
+        *z++ = static_cast<std::uint8_t>(~size);
+        *z++ = static_cast<std::uint8_t>(~size >> 8);
+        left_in_block = size;
+      }
+      const std::size_t take = std::min(n, left_in_block);
+      std::copy_n(data, take, z);
+      z += take, data += take, n -= take;
+      left_in_block -= take, written += take;
     }
   };
+  std::uint32_t a = 1, b = 0;  // Adler-32 of the payload
+  const float* values = &rgb[0].x;  // glm::vec3 is three packed floats
   for (int y = 0; y < height; ++y) {
-    put(0);
-    const glm::vec3* px = rgb.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
-    for (int x = 0; x < width; ++x) {
-      put(byte_of(px[x].r));
-      put(byte_of(px[x].g));
-      put(byte_of(px[x].b));
+    const float* v = values + static_cast<std::size_t>(y) * width * 3;
+    for (std::size_t i = 1; i < row; ++i) line[i] = byte_of(v[i - 1]);
+    // At most 5552 bytes between reductions keep b below 2^32 (zlib's NMAX).
+    for (std::size_t i = 0; i < row;) {
+      const std::size_t end = std::min(row, i + 5552);
+      for (; i < end; ++i) b += (a += line[i]);
+      a %= 65521;
+      b %= 65521;
     }
+    put(line.data(), row);
   }
-  a %= 65521;
-  b %= 65521;
   put_u32(z, (b << 16) | a);
   z += 4;
   put_u32(z, crc32(o + 4, static_cast<std::size_t>(z - (o + 4))));

@@ -17,10 +17,11 @@ namespace shadelab::serve {
 // to_byte (image_io.h) inline: round(clamp(v, 0, 1) * 255), NaN -> 0. A
 // call per channel cost a third of the encoder; a test holds the two equal.
 inline std::uint8_t byte_of(float v) {
-  if (!(v > 0.0f)) return 0;  // NaN too
-  if (v >= 1.0f) return 255;
-  // v * 255 is a float below 255: + 0.5 is exact in double, and truncating
-  // a positive number is lround's rounding, half away from zero.
+  // Clamped without branches (maxss, minss; NaN fails the first test and
+  // becomes 0). v * 255 is then a float in [0, 255]: + 0.5 is exact in
+  // double, and truncating a non-negative number is lround's rounding.
+  v = v > 0.0f ? v : 0.0f;
+  v = v < 1.0f ? v : 1.0f;
   return static_cast<std::uint8_t>(static_cast<int>(static_cast<double>(v * 255.0f) + 0.5));
 }
 

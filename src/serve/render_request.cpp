@@ -20,6 +20,17 @@ constexpr const char* kBodyName = "request";
 
 [[noreturn]] void bad(const std::string& what) { throw HttpError(400, what); }
 
+// The whole body as JSON, once the scene parser has read it without the
+// extra members: a value only the scanner of json_members accepted (a bare
+// word like `tru`) is still a 400, not an escaping parse error.
+json parse_body(const std::string& body) {
+  try {
+    return json::parse(body);
+  } catch (const json::parse_error& e) {
+    bad(std::string(kBodyName) + ": not valid JSON: " + e.what());
+  }
+}
+
 Output read_output(const json& v) {
   const std::string name = v.is_string() ? v.get<std::string>() : v.dump();
   if (name == "mesh") return Output::mesh;
@@ -80,7 +91,7 @@ RenderRequest parse_render_request(const std::string& body, const ModelDir& mode
   } catch (const UsageError& e) {
     bad(e.what());
   }
-  read_extras(json::parse(body), r, max_level);
+  read_extras(parse_body(body), r, max_level);
 
   if (r.spec.model) {
     if (r.shape) bad("give either \"model\" or \"shape\", not both");
@@ -107,7 +118,7 @@ PanelsRequest parse_panels_request(const std::string& body, const ModelDir& mode
   if (stripped->found.size() > 1) bad("key 'panels' given twice");
   PanelsRequest out;
   out.scene = parse_render_request(stripped->text, models, max_level);
-  const json root = json::parse(body);
+  const json root = parse_body(body);
   if (root.contains("output")) bad("output is given per panel in /api/panels, not for the whole scene");
   const json& list = root["panels"];
   if (!list.is_array() || list.empty() || list.size() > static_cast<std::size_t>(max_panels))

@@ -46,13 +46,21 @@ async function main() {
     await page.goto(server.url + hash, { waitUntil: "load" });
     await settled();
     await page.focus("#m");
-    const single = [], timings = [];
-    for (let i = 0; i < rounds; i++) {
-      await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
-      await settled();
-      single.push(await page.evaluate(() => window.shadelab.stats.latencies.at(-1)));
-      timings.push(await page.evaluate(() => window.shadelab.stats.timings.at(-1)));
-    }
+    // Alternating keys (m up, down, ...): after the first two, each state's
+    // renders come from the server's frame cache; then keys one way only
+    // (m up each time): every state is new, every frame rendered.
+    const measure = async (key) => {
+      const single = [], timings = [];
+      for (let i = 0; i < rounds; i++) {
+        await page.keyboard.press(key(i));
+        await settled();
+        single.push(await page.evaluate(() => window.shadelab.stats.latencies.at(-1)));
+        timings.push(await page.evaluate(() => window.shadelab.stats.timings.at(-1)));
+      }
+      return { single, timings };
+    };
+    const alternating = await measure((i) => (i % 2 ? "ArrowLeft" : "ArrowRight"));
+    const fresh = await measure(() => "ArrowRight");
     // A slider held down: a key every 16 ms for a second; how long after the
     // last input the panels show it, and how many states were shown at all.
     const shownBefore = await page.evaluate(() => window.shadelab.stats.generations);
@@ -61,9 +69,11 @@ async function main() {
     await settled();
     const tail = Date.now() - t0;
     const shown = (await page.evaluate(() => window.shadelab.stats.generations)) - shownBefore;
-    console.log(label + ": one input -> all panels: " + summary(single) + "; 60 inputs in ~1 s: " + shown +
+    console.log(label + ": one input -> all panels: " + summary(alternating.single) + "; 60 inputs in ~1 s: " + shown +
                 " states shown, last input -> panels " + tail + " ms after the key stream ended");
-    console.log("  " + breakdown(timings));
+    console.log("  " + breakdown(alternating.timings));
+    console.log("  every state new (m up each time): " + summary(fresh.single));
+    console.log("  " + breakdown(fresh.timings));
   }
   await browser.close();
   server.child.kill("SIGTERM");

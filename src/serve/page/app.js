@@ -122,6 +122,21 @@ function serverTiming(text) {
   return out;
 }
 
+// The /api/panels answer (multipart/form-data): part "panels" first, the
+// JSON of each panel's headers and the bytes of its PNG part ([begin, end)
+// from the end of the JSON), then the PNGs. The PNGs are slices of the
+// body (no copy, no scan of the megabytes); only the first part is read.
+async function readPanels(res) {
+  const boundary = (res.headers.get("Content-Type") || "").match(/boundary=([\w-]+)/);
+  const body = await res.blob();
+  const head = new Uint8Array(await body.slice(0, 1 << 16).arrayBuffer());
+  const text = new TextDecoder("latin1").decode(head);  // one character per byte: indices are byte offsets
+  const begin = text.indexOf("\r\n\r\n") + 4, end = boundary ? text.indexOf("\r\n--" + boundary[1], begin) : -1;
+  if (begin < 4 || end < 0) throw new Error("/api/panels: not the multipart answer expected");
+  const meta = JSON.parse(new TextDecoder().decode(head.subarray(begin, end))).panels;
+  return { meta, pngs: meta.map((p) => body.slice(end + p.bytes[0], end + p.bytes[1], "image/png")) };
+}
+
 // Every panel of a state in one POST /api/panels: the scene once, each
 // panel's mode and output; each image is the /api/render of its panel's request.
 async function renderPanels(panels, timing) {
@@ -136,13 +151,11 @@ async function renderPanels(panels, timing) {
     throw new Error(res.status + ": " + msg);
   }
   timing.server = serverTiming(res.headers.get("Server-Timing"));
-  // multipart/form-data: part "panels" the JSON of each panel's headers, "panelK" its PNG.
-  const form = await res.formData();
+  const { meta, pngs } = await readPanels(res);
   timing.received = performance.now();
-  const meta = JSON.parse(form.get("panels")).panels;
   const results = panels.map((panel, k) => {
     const headers = meta[k].headers, h = (key) => headers["X-Shadelab-" + key] ?? null;
-    return { ...panel, blob: form.get("panel" + k), triangles: Number(h("Triangles")), ms: Number(h("Ms")),
+    return { ...panel, blob: pngs[k], triangles: Number(h("Triangles")), ms: Number(h("Ms")),
              rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target"),
              near: h("Near"), far: h("Far") };
   });

@@ -103,6 +103,11 @@ std::vector<std::uint8_t> encode_png_stored(int width, int height, const std::ve
     // At most 5552 bytes between reductions keep b below 2^32 (zlib's NMAX).
     for (std::size_t i = 0; i < row;) {
       const std::size_t end = std::min(row, i + 5552);
+      for (; i + 4 <= end; i += 4) {  // four bytes a step: fewer dependent additions
+        const std::uint32_t x0 = line[i], x1 = line[i + 1], x2 = line[i + 2], x3 = line[i + 3];
+        b += 4 * a + 4 * x0 + 3 * x1 + 2 * x2 + x3;
+        a += x0 + x1 + x2 + x3;
+      }
       for (; i < end; ++i) b += (a += line[i]);
       a %= 65521;
       b %= 65521;

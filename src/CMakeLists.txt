@@ -103,7 +103,7 @@ add_library(shadelab_serve STATIC
   serve/render_request.cpp
   serve/api.cpp
   serve/http_server.cpp
-  serve/png_stored.cpp
+  serve/png_fast.cpp
   serve/multipart_form.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 )

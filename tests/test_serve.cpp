@@ -24,7 +24,7 @@
 #include "serve/json_members.h"
 #include "serve/model_dir.h"
 #include "serve/page_assets.h"
-#include "serve/png_stored.h"
+#include "serve/png_fast.h"
 #include "serve/render_queue.h"
 #include "serve/render_request.h"
 #include "shadelab/illumination.h"
@@ -396,7 +396,7 @@ std::string panel_body(json scene, const json& panel) {
 }  // namespace
 
 // Every panel of a batch is the /api/render of its own body: the same pixels
-// (the batch's PNGs are stored, not compressed, so the bytes differ) and the
+// (the batch's PNGs come from encode_png_fast, so the bytes differ) and the
 // same numbers in its headers.
 TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
   const std::vector<json> batches = {

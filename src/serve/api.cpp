@@ -17,7 +17,7 @@
 #include "serve/frame_cache.h"
 #include "serve/http_error.h"
 #include "serve/multipart_form.h"
-#include "serve/png_stored.h"
+#include "serve/png_fast.h"
 #include "serve/render_request.h"
 #include "shadelab/contact_sheet.h"
 #include "shadelab/convergence.h"
@@ -399,7 +399,7 @@ ApiReply Api::panels(const std::string& body) const {
     st.heatmap = ms_since(t0);
     std::vector<PanelImage> images(jobs.size());
     parallel_for(jobs.size(), threads_, [&](std::size_t i) {
-      images[i] = finish(jobs[i], diff_index[i] == kNone ? nullptr : &diffs[diff_index[i]], encode_png_stored);
+      images[i] = finish(jobs[i], diff_index[i] == kNone ? nullptr : &diffs[diff_index[i]], encode_png_fast);
     });
     st.finish = ms_since(t0);
 

@@ -55,7 +55,7 @@ async function settle(page, action) {
 
 // In the page: the SHA-256 of an image's decoded RGB pixels (through a
 // canvas), so a panel and the API's PNG compare by pixels whatever their
-// encoding (/api/panels sends stored PNGs, /api/render compressed ones).
+// encoding (/api/panels sends encode_png_fast PNGs, /api/render encode_png ones).
 // (Made in the page through puppeteer, not eval: the page's CSP forbids eval.)
 const pixelHashMaker = () => async function pixelHash(img) {
   const c = document.createElement("canvas");

@@ -46,21 +46,21 @@ void put_u32(std::uint8_t* out, std::uint32_t v) {
 // Deflate's bits, least significant first (Huffman codes go most
 // significant bit first: fixed_codes() holds them reversed).
 struct BitWriter {
-  std::vector<std::uint8_t>& out;
+  std::uint8_t* out;  // room for every byte written (the caller sizes it)
   std::uint64_t bits = 0;
   int count = 0;
-  void put(std::uint32_t value, int n) {
+  void put(std::uint32_t value, int n) {  // n <= 16
     bits |= static_cast<std::uint64_t>(value) << count;
     count += n;
-    while (count >= 8) {
-      out.push_back(static_cast<std::uint8_t>(bits));
-      bits >>= 8;
-      count -= 8;
+    if (count >= 32) {  // four bytes at a time
+      for (int k = 0; k < 4; ++k) *out++ = static_cast<std::uint8_t>(bits >> (8 * k));
+      bits >>= 32;
+      count -= 32;
     }
   }
   void flush() {
-    if (count) out.push_back(static_cast<std::uint8_t>(bits));
-    bits = 0, count = 0;
+    for (; count > 0; count -= 8, bits >>= 8) *out++ = static_cast<std::uint8_t>(bits);
+    count = 0;
   }
 };
 
@@ -124,29 +124,32 @@ std::vector<std::uint8_t> encode_png_fast(int width, int height, const std::vect
   std::uint32_t a = 1, b = 0;  // Adler-32 of the payload
   for (std::size_t i = 0; i < raw.size();) {
     const std::size_t end = std::min(raw.size(), i + 5552);  // zlib's NMAX: b stays below 2^32
+    for (; i + 4 <= end; i += 4) {  // four bytes a step: fewer dependent additions
+      const std::uint32_t x0 = raw[i], x1 = raw[i + 1], x2 = raw[i + 2], x3 = raw[i + 3];
+      b += 4 * a + 4 * x0 + 3 * x1 + 2 * x2 + x3;
+      a += x0 + x1 + x2 + x3;
+    }
     for (; i < end; ++i) b += (a += raw[i]);
     a %= 65521;
     b %= 65521;
   }
 
-  std::vector<std::uint8_t> out;
-  out.reserve(raw.size() / 4 + 1024);
+  // Sized once for the worst case (9 bits a byte), trimmed at the end.
+  const std::size_t idat = 33;  // after the signature and IHDR
+  std::vector<std::uint8_t> out(idat + 8 + 2 + raw.size() / 8 * 9 + 16 + 4 + 4 + 12);
   const std::uint8_t head[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
-  out.insert(out.end(), std::begin(head), std::end(head));
-  out.resize(29);
+  std::copy(std::begin(head), std::end(head), out.begin());
   put_u32(out.data() + 16, static_cast<std::uint32_t>(width));
   put_u32(out.data() + 20, static_cast<std::uint32_t>(height));
   const std::uint8_t format[] = {8, 2, 0, 0, 0};  // 8 bits, RGB, deflate, adaptive filters, no interlace
   std::copy(std::begin(format), std::end(format), out.begin() + 24);
-  out.resize(33);
   put_u32(out.data() + 29, crc32(out.data() + 12, 17));
-  const std::size_t idat = out.size();
-  out.resize(idat + 8);
-  std::copy_n("IDAT", 4, out.begin() + static_cast<std::ptrdiff_t>(idat + 4));
-  out.push_back(0x78);  // deflate, 32 KiB window
-  out.push_back(0x01);  // no dictionary; (0x78 << 8 | 0x01) % 31 == 0
+  std::uint8_t* chunk = out.data() + idat;
+  std::copy_n("IDAT", 4, chunk + 4);
+  chunk[8] = 0x78;  // deflate, 32 KiB window
+  chunk[9] = 0x01;  // no dictionary; (0x78 << 8 | 0x01) % 31 == 0
   // One block of fixed Huffman codes: literals, and runs of the previous byte.
-  BitWriter w{out};
+  BitWriter w{chunk + 10};
   w.put(1, 1);  // BFINAL
   w.put(1, 2);  // BTYPE 01: fixed codes
   for (std::size_t i = 0; i < raw.size();) {
@@ -163,14 +166,15 @@ std::vector<std::uint8_t> encode_png_fast(int width, int height, const std::vect
   }
   fixed_symbol(w, 256);  // end of block
   w.flush();
-  const std::size_t zlib_end = out.size() + 4;
-  out.resize(zlib_end);
-  put_u32(out.data() + zlib_end - 4, (b << 16) | a);
-  put_u32(out.data() + idat, static_cast<std::uint32_t>(zlib_end - idat - 8));
-  out.resize(zlib_end + 4);
-  put_u32(out.data() + zlib_end, crc32(out.data() + idat + 4, zlib_end - idat - 4));
+  std::uint8_t* z = w.out;
+  put_u32(z, (b << 16) | a);
+  z += 4;
+  put_u32(chunk, static_cast<std::uint32_t>(z - (chunk + 8)));
+  put_u32(z, crc32(chunk + 4, static_cast<std::size_t>(z - (chunk + 4))));
+  z += 4;
   const std::uint8_t iend[] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  out.insert(out.end(), std::begin(iend), std::end(iend));
+  z = std::copy(std::begin(iend), std::end(iend), z);
+  out.resize(static_cast<std::size_t>(z - out.data()));
   return out;
 }
 

@@ -4,7 +4,8 @@
 // one deflate block of fixed Huffman codes whose only matches are runs of
 // the previous byte. A fraction of the instructions of stb's zlib with its
 // five filters tried per row, which took most of a state's time
-// (docs/serve.md, "Latency"); about twice stb's size, a ninth of
+// (docs/serve.md, "Latency"), and three quarters of zlib's level 1 Z_RLE
+// ("Why png_fast and not zlib"); about twice stb's size, a ninth of
 // uncompressed (which Chromium decoded at half the speed). The pixels are
 // those encode_png writes (the same rounding); the bytes are not, so
 // POST /api/render keeps encode_png (identical to `shadelab render`).

@@ -69,15 +69,15 @@ add_library(shadelab_core
   io/scene_file.cpp
   gen/generators.cpp
   gen/lod.cpp
-  compare/diff.cpp
-  compare/convergence.cpp
-  compare/bench_sweep.cpp
-  compare/bench_merge.cpp
-  compare/svg_chart.cpp
-  compare/contact_sheet.cpp
-  compare/budget.cpp
-  compare/budget_report.cpp
-  study/studies.cpp
+  lab/diff.cpp
+  lab/convergence.cpp
+  lab/bench_sweep.cpp
+  lab/bench_merge.cpp
+  report/svg_chart.cpp
+  report/contact_sheet.cpp
+  lab/budget.cpp
+  lab/budget_report.cpp
+  lab/studies/studies.cpp
 )
 add_library(shadelab::core ALIAS shadelab_core)
 set_target_properties(shadelab_core PROPERTIES OUTPUT_NAME shadelab EXPORT_NAME core)

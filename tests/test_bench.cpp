@@ -17,8 +17,8 @@
 
 #include "cli_shell.h"
 #include "scratch.h"
-#include "shadelab/bench.h"
-#include "shadelab/contact_sheet.h"
+#include "shadelab/lab/bench.h"
+#include "shadelab/report/contact_sheet.h"
 #include "shadelab/error.h"
 #include "shadelab/image_io.h"
 

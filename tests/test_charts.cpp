@@ -13,9 +13,9 @@
 
 #include <unistd.h>
 
-#include "compare/bitmap_font.h"
+#include "report/bitmap_font.h"
 #include "shadelab/error.h"
-#include "shadelab/svg_chart.h"
+#include "shadelab/report/svg_chart.h"
 
 using namespace shadelab;
 namespace fs = std::filesystem;

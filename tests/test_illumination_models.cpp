@@ -16,7 +16,7 @@
 #include "illumination/lights.h"
 #include "registered_models.h"
 #include "shadelab/analytic.h"
-#include "shadelab/convergence.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/generators.h"
 #include "shadelab/illumination.h"
 #include "shadelab/render.h"

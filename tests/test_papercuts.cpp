@@ -18,7 +18,7 @@
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/image_io.h"
-#include "shadelab/studies.h"
+#include "shadelab/lab/studies.h"
 
 using namespace shadelab;
 using shadelab::testing::run_shell;

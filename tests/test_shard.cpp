@@ -16,7 +16,7 @@
 
 #include "cli_shell.h"
 #include "scratch.h"
-#include "shadelab/bench.h"
+#include "shadelab/lab/bench.h"
 #include "shadelab/error.h"
 
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 
 #include "cli_shell.h"
 #include "shadelab/error.h"
-#include "shadelab/studies.h"
+#include "shadelab/lab/studies.h"
 
 using namespace shadelab;
 namespace fs = std::filesystem;

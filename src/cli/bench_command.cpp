@@ -1,6 +1,6 @@
 // `shadelab bench`: the speed/accuracy sweep -> DIR/results.csv,
 // DIR/results.json and the charts. The sweep itself is the library's
-// (src/compare/bench_sweep.cpp); this file parses flags and reports progress.
+// (src/lab/bench_sweep.cpp); this file parses flags and reports progress.
 #include <unistd.h>
 
 #include <cctype>
@@ -18,7 +18,7 @@
 #include "cli/cli_common.h"
 #include "cli/scene_flags.h"
 #include "core/strict_parse.h"
-#include "shadelab/bench.h"
+#include "shadelab/lab/bench.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
 #include "shadelab/scene_file.h"

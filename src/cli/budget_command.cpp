@@ -1,5 +1,5 @@
 // `shadelab budget`: the cheapest configuration of a scene that meets an
-// error target (src/compare/budget.cpp). This file parses flags, resolves the
+// error target (src/lab/budget.cpp). This file parses flags, resolves the
 // scene as `render` does, and writes the summary, JSON, charts and mesh.
 #include <unistd.h>
 
@@ -14,7 +14,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/scene_flags.h"
-#include "shadelab/budget.h"
+#include "shadelab/lab/budget.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/image_io.h"

@@ -9,7 +9,7 @@
 #include "cli/cli_common.h"
 #include "cli/scene_flags.h"
 #include "core/strict_parse.h"
-#include "shadelab/convergence.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
 #include "shadelab/scene_file.h"

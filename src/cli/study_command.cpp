@@ -8,7 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "shadelab/error.h"
-#include "shadelab/studies.h"
+#include "shadelab/lab/studies.h"
 
 namespace shadelab::cli {
 namespace {

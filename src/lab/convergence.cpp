@@ -1,4 +1,4 @@
-#include "shadelab/convergence.h"
+#include "shadelab/lab/convergence.h"
 
 #include "shadelab/diff.h"
 #include "shadelab/generators.h"

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compare/budget_text.h"
-#include "shadelab/budget.h"
+#include "lab/budget_text.h"
+#include "shadelab/lab/budget.h"
 
 namespace shadelab {
 

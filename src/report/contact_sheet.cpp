@@ -1,6 +1,6 @@
 // Contact sheets (SVG embedding PNG panels, or one PNG with bitmap-font
 // captions), base64, in-memory PNG encoding with tEXt chunks, box filter.
-#include "shadelab/contact_sheet.h"
+#include "shadelab/report/contact_sheet.h"
 
 #include <algorithm>
 #include <array>
@@ -8,9 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "compare/bitmap_font.h"
+#include "report/bitmap_font.h"
 #include "shadelab/error.h"
-#include "shadelab/svg_chart.h"
+#include "shadelab/report/svg_chart.h"
 
 // A private copy of stb's PNG writer with internal linkage, as in
 // src/io/image_io.cpp (Debian's libstb.so exports the same names).

@@ -7,7 +7,7 @@
 #include <limits>
 #include <string>
 
-#include "compare/bitmap_font.h"
+#include "report/bitmap_font.h"
 #include "shadelab/error.h"
 
 namespace shadelab {

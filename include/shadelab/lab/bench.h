@@ -14,7 +14,7 @@
 #include "shadelab/light.h"
 #include "shadelab/material.h"
 #include "shadelab/render.h"
-#include "shadelab/svg_chart.h"
+#include "shadelab/report/svg_chart.h"
 
 namespace shadelab {
 
@@ -194,7 +194,7 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
 
 // ---------------------------------------------------------------------------
 // Sweeps over several machines: each runs `bench --shard K/N`, then `bench
-// merge` joins their folders (src/compare/bench_merge.cpp).
+// merge` joins their folders (src/lab/bench_merge.cpp).
 
 // One finished run, read back from DIR/results.json.
 struct BenchRun {

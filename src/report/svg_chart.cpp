@@ -2,7 +2,7 @@
 // through a small canvas interface with two implementations: one writes SVG
 // elements, the other rasterizes (2x supersampled, box-filtered) with the
 // built-in bitmap font.
-#include "shadelab/svg_chart.h"
+#include "shadelab/report/svg_chart.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,7 @@
 #include <limits>
 #include <sstream>
 
-#include "compare/bitmap_font.h"
+#include "report/bitmap_font.h"
 #include "shadelab/error.h"
 
 namespace shadelab {

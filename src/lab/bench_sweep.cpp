@@ -1,6 +1,6 @@
 // The speed/accuracy sweep: presets, light rigs, timing and error per grid
 // point, the equal-error analysis, CSV/JSON and the charts.
-#include "shadelab/bench.h"
+#include "shadelab/lab/bench.h"
 
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "shadelab/convergence.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"

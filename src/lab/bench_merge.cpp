@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "shadelab/bench.h"
+#include "shadelab/lab/bench.h"
 #include "shadelab/error.h"
 
 namespace shadelab {

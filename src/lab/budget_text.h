@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "shadelab/budget.h"
+#include "shadelab/lab/budget.h"
 
 namespace shadelab::budget_text {
 

@@ -1,8 +1,8 @@
-// The stability studies (see include/shadelab/studies.h): small fixed scenes
+// The stability studies (see include/shadelab/lab/studies.h): small fixed scenes
 // that show where flat, Gouraud and Phong interpolation fail, measured
 // against the analytic truth where one exists. Every render goes through the
 // public Renderer, so the numbers are the renderer's own.
-#include "shadelab/studies.h"
+#include "shadelab/lab/studies.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,9 +16,9 @@
 #include <glm/trigonometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "compare/bitmap_font.h"
+#include "report/bitmap_font.h"
 #include "shadelab/analytic.h"
-#include "shadelab/convergence.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"

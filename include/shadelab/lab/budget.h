@@ -16,12 +16,12 @@
 #include <vector>
 
 #include "shadelab/analytic.h"
-#include "shadelab/bench.h"
+#include "shadelab/lab/bench.h"
 #include "shadelab/diff.h"
 #include "shadelab/lod.h"
 #include "shadelab/render.h"
 #include "shadelab/scene.h"
-#include "shadelab/svg_chart.h"
+#include "shadelab/report/svg_chart.h"
 
 namespace shadelab {
 

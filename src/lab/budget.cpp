@@ -3,7 +3,7 @@
 // exponential search up the geometry ladder and a bisection back, with the
 // neighbour below the answer verified; then every candidate is timed and the
 // fastest wins.
-#include "shadelab/budget.h"
+#include "shadelab/lab/budget.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,9 +14,9 @@
 #include <tuple>
 #include <variant>
 
-#include "compare/budget_text.h"
-#include "shadelab/contact_sheet.h"
-#include "shadelab/convergence.h"
+#include "lab/budget_text.h"
+#include "shadelab/report/contact_sheet.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 

@@ -56,7 +56,7 @@ struct RenderSettings {
   bool cull_back_faces = false;  // off by default, as in OpenGL
   TwoSided two_sided = TwoSided::off;  // off by default, as in OpenGL (scene files and the CLI default to automatic)
   int threads = 0;               // 0 = all hardware threads, at most kMaxThreads
-  int tile_size = 128;           // pixels per tile side; changes speed, never the image (128 measured fastest at 1080p)
+  int tile_size = 128;           // pixels per tile side; changes speed, never the image (docs/performance.md: why 128)
   // Work budget: covered pixel centers depth-tested in one frame (after the
   // hierarchical depth test rejected what it could). Over it, render() throws
   // LimitError. The default passes 100,000 coincident screen-sized triangles

@@ -25,9 +25,9 @@
 namespace shadelab {
 
 // Points per batch: long enough that the per-call work (light records,
-// loop setup) is small against the per-point work (256 instead of 64: -2 %
-// instructions a phong frame), short enough that a batch and the kernel's
-// temporaries (~12 KB) stay in L1.
+// loop setup) is small against the per-point work, short enough that a
+// batch and the kernel's temporaries (~12 KB) stay in L1 (the measurement
+// behind 256 is in docs/performance.md).
 inline constexpr int kShadeBatch = 256;
 
 // Input positions and unit normals (world space), output colors.

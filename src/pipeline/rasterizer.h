@@ -6,8 +6,8 @@
 // resolve stage turns into perspective-correct barycentrics: w_k = E_k / w_k
 // (E_k the exact integer edge function at the pixel center, 1/w_k the vertex's
 // q), or E_k itself for affine interpolation. They are computed from the same
-// integers and with the same float operations the resolve stage used to do,
-// so the image is unchanged; the rasterizer just has them at hand, in lanes.
+// integers and with the same float operations as an interpolation at the
+// pixel, so the image is the same; the rasterizer has them at hand, in lanes.
 #pragma once
 #include <cstdint>
 #include <vector>

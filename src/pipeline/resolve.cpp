@@ -138,8 +138,8 @@ bool interp_baseline(const PixelSource& src, const std::uint32_t* ti, int n, Sha
 // five vector operations, straight from its piece (no per-attribute gathers,
 // no intermediate arrays); an 8x8 transpose per 8 pixels turns
 // pixels-by-attributes into the batch's attribute arrays. Same operations
-// per float, so the same bits. (Hardware gathers per attribute were tried:
-// slower on this CPU than the compiler's emulation; this beats both.)
+// per float, so the same bits. (Cheaper than gathers per attribute, in
+// hardware or emulated: docs/performance.md.)
 [[gnu::target("avx"), gnu::always_inline]] inline __m256 lerp_pixel(const PixelSource& src, std::uint32_t i) {
   const PieceRef& t = src.piece(i);
   float b0, b1, b2;
@@ -324,10 +324,9 @@ struct Resolver {
 // Frame rows are written with streaming (non-temporal) stores where the
 // row's alignment allows: no pixel is read again in this frame, and plain
 // stores would first fetch every line they overwrite (the frame is ~34 MB at
-// 1080p, far beyond the caches). Writing the frame was the floor of the
-// frame time: an empty 1080p frame took 3.0 ms with plain stores, ~1.0 ms
-// with these (1 thread); shaded colors go to a tile buffer first (in cache)
-// and reach the frame the same way.
+// 1080p, far beyond the caches), and writing the frame is the floor of the
+// frame time (docs/performance.md); shaded colors go to a tile buffer first
+// (in cache) and reach the frame the same way.
 //
 // Pixels [0, n) of the frame row starting at frame index f0: depth from
 // `tdep` (clamped at 0; 1 where null), coverage from `vis` (0 where null),

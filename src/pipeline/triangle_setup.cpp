@@ -299,8 +299,6 @@ void bin(const SetupInput& in, SetupChunk& out) {
 // bound); larger ones, and clipped ones, take the scalar Emitter::emit, so
 // every triangle gets the same TriSetup bits as there (tests/
 // test_setup_lanes.cpp checks both against an independent 64-bit setup).
-// Setup went from ~415 to ~250 instructions a triangle at 1M triangles
-// (callgrind, AVX2 variant); see docs/performance.md for what that bought.
 template <int L>
 struct SetupLanes;
 template <>

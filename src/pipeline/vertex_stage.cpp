@@ -64,7 +64,7 @@ void light_block(const VertexStageInput& in, std::size_t first, int n, ShadeBatc
 
 // Vertices are transformed in blocks of kShadeBatch, one loop per step over
 // structure-of-arrays values, so that the compiler runs each step in vector
-// lanes (the per-vertex glm code it replaces did not vectorize). Every value
+// lanes (per-vertex glm code does not vectorize). Every value
 // is computed with the same float operations, in the same order, as glm's
 // mat4 * vec4 ((m0 x + m1 y) + (m2 z + m3 w), w = 1) and mat3 * vec3
 // ((m0 x + m1 y) + m2 z), compute_outcode and to_screen: the same bits.

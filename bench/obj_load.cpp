@@ -22,6 +22,7 @@
 
 #include "shadelab/generators.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/obj_writer.h"
 
 using namespace shadelab;
 

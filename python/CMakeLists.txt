@@ -31,12 +31,14 @@ if(NOT missing STREQUAL "")
 endif()
 message(STATUS "Python module: for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
 
-# The static core goes into a shared object: it needs position-independent
+# The static layers go into a shared object: they need position-independent
 # code. -fno-semantic-interposition keeps GCC inlining and calling within the
 # library as it does for the default PIE build (without it, -fPIC assumes any
 # non-static function may be replaced at load time).
-set_target_properties(shadelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(shadelab_core PRIVATE -fno-semantic-interposition)
+foreach(t ${SHADELAB_LAYERS})
+  set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${t} PRIVATE -fno-semantic-interposition)
+endforeach()
 
 # Build tree layout = install layout: build/python/shadelab/{__init__.py,_core*.so},
 # so PYTHONPATH=build/python imports it.

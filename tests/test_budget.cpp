@@ -26,6 +26,7 @@
 #include "shadelab/generators.h"
 #include "shadelab/lod.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/obj_writer.h"
 #include "shadelab/scene_file.h"
 
 namespace shadelab {

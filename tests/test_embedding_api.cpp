@@ -10,6 +10,7 @@
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/image_io.h"
+#include "shadelab/obj_writer.h"
 #include "shadelab/render.h"
 #include "shadelab/scene_file.h"
 

@@ -16,6 +16,7 @@
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/obj_writer.h"
 
 using namespace shadelab;
 

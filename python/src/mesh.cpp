@@ -11,6 +11,7 @@
 #include "shadelab/generators.h"
 #include "shadelab/limits.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/obj_writer.h"
 
 namespace shadelab::python {
 namespace {

@@ -73,9 +73,8 @@ void render_analytic(const AnalyticShape& shape, const Scene& scene, const Rende
   const Camera& cam = scene.camera;
   const double aspect = static_cast<double>(settings.width) / settings.height;
   const glm::dmat4 view = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
-  const glm::dmat4 inv_view = glm::inverse(view);
+  const CameraRays rays(cam, settings.width, settings.height);
   const glm::dmat4 proj = glm::perspective(glm::radians(double(cam.fov_y_deg)), aspect, double(cam.near), double(cam.far));
-  const double tan_half = std::tan(glm::radians(double(cam.fov_y_deg)) / 2);
 
   const Material mat = scene.mesh.materials.empty() ? Material{} : scene.mesh.materials[0];
   ShadeMaterial sm;
@@ -107,12 +106,10 @@ void render_analytic(const AnalyticShape& shape, const Scene& scene, const Rende
     };
     for (int x = 0; x < W; ++x) {
       const std::size_t fi = frame.index(x, y);
-      // The pixel center's ray, in view space then world space; the ray
-      // parameter equals -z_view, so the near/far planes bound it directly.
-      const double sx = ((x + 0.5) / W * 2 - 1) * tan_half * aspect;
-      const double sy = (1 - (y + 0.5) / H * 2) * tan_half;
-      const glm::dvec3 dir = glm::dvec3(inv_view * glm::dvec4(sx, sy, -1, 0));
-      const glm::dvec3 origin(cam.eye);
+      // The pixel center's ray; its parameter equals -z_view, so the
+      // near/far planes bound it directly.
+      const glm::dvec3 dir = rays.direction(x, y);
+      const glm::dvec3& origin = rays.origin;
       RayHit hit;
       if (!intersect(shape, origin, dir, double(cam.near), double(cam.far), hit)) {
         frame.color[fi] = scene.background;

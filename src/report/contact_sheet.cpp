@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "report/bitmap_font.h"
+#include "report/image_grid.h"
 #include "shadelab/error.h"
 #include "shadelab/report/svg_chart.h"
 
@@ -323,9 +324,7 @@ Image sheet_to_image(const ContactSheet& sheet) {
     for (std::size_t j = 0; j < sheet.rows[r].size(); ++j) {
       const SheetPanel& p = sheet.rows[r][j];
       const int x0 = L.col_x[j], y0 = L.row_y[r];
-      for (int y = 0; y < p.image.height; ++y)
-        for (int x = 0; x < p.image.width; ++x)
-          out.rgb[std::size_t(y0 + y) * std::size_t(L.width) + std::size_t(x0 + x)] = p.image.rgb[std::size_t(y) * std::size_t(p.image.width) + std::size_t(x)];
+      report::blit(out, p.image, x0, y0);
       int ty = y0 + L.row_img_h[r] + 4;
       const int cs = L.row_scale[r];
       for (const std::string& line : lines_of(p.caption)) {

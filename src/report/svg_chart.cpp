@@ -330,6 +330,7 @@ ChartAxis make_axis(Range r, bool log, double px_lo, double px_hi) {
 
 void draw_marker(Canvas& c, const std::string& shape, double x, double y, const std::string& color, const std::string& cls,
                  double dx, double dy) {
+  if (shape == "none") return;  // a line-only series
   Stroke s{"#ffffff", 1.0, false};
   c.marker(shape, x, y, shape == "square" ? 3.6 : 4.2, color, s, cls, dx, dy);
 }
@@ -456,9 +457,11 @@ void draw_chart(const Chart& ch, const ChartLayout& L, Canvas& c) {
   for (const ChartSeries& s : ch.series) {
     c.begin_group("series", " data-name=\"" + xml_escape(s.name) + "\"");
     std::vector<double> xy;
-    for (const ChartPoint& p : s.points)
+    for (const ChartPoint& p : s.points) {
       if (ok(p)) xy.push_back(X(p.x)), xy.push_back(Y(p.y));
-    if (s.line) c.polyline(xy, Stroke{s.color, 2, s.dashed});
+      else if (s.break_at_gaps && s.line && !xy.empty()) c.polyline(xy, Stroke{s.color, 2, s.dashed}), xy.clear();
+    }
+    if (s.line && !(s.break_at_gaps && xy.empty())) c.polyline(xy, Stroke{s.color, 2, s.dashed});
     for (const ChartPoint& p : s.points)
       if (ok(p)) {
         draw_marker(c, s.marker, X(p.x), Y(p.y), s.color, "point", p.x, p.y);

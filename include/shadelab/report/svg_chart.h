@@ -19,8 +19,9 @@ struct ChartPoint {
 struct ChartSeries {
   std::string name;
   std::string color = "#1f77b4";  // "#rrggbb"
-  std::string marker = "circle";  // circle | square | triangle | diamond
+  std::string marker = "circle";  // circle | square | triangle | diamond | none
   bool line = true;               // join the points in the given order
+  bool break_at_gaps = false;     // a point that cannot be drawn ends the line (else the line skips it)
   bool dashed = false;
   bool label_points = false;
   std::vector<ChartPoint> points;

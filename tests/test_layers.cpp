@@ -88,7 +88,7 @@ std::vector<Include> project_includes(const fs::path& file) {
 
 bool is_code(const fs::path& p) {
   const std::string e = p.extension().string();
-  return e == ".h" || e == ".hpp" || e == ".cpp" || e == ".in";
+  return e == ".h" || e == ".hpp" || e == ".cpp";
 }
 
 struct Violation {
@@ -103,7 +103,6 @@ std::vector<Violation> check_tree(const fs::path& root, bool public_tree, const 
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file() || !is_code(entry.path())) continue;
     const std::string rel = fs::relative(entry.path(), root).generic_string();
-    if (rel.ends_with(".h.in")) continue;  // configured headers (version.h.in) include nothing of ours
     const std::optional<std::string> own = public_tree ? public_header_layer(rel) : source_layer(rel);
     if (!own) {
       bad.push_back({rel, "has no layer (give it one in test_layers.cpp's table or move it to a layer folder)"});

@@ -166,10 +166,10 @@ bool band_has_ink(const Image& im, int y0, int y1, int x0, int x1) {
   return false;
 }
 
-// The legend entries of a study chart (the text right of the plot).
+// The legend entries of a study chart (report/svg_chart's legend labels).
 std::vector<std::string> legend_labels(const std::string& svg) {
   std::vector<std::string> out;
-  const std::string open = "<text x=\"568\" y=\"";
+  const std::string open = "<text class=\"legend-label\"";
   for (std::size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
     const std::size_t start = svg.find('>', at) + 1;
     out.push_back(svg.substr(start, svg.find("</text>", start) - start));

@@ -21,10 +21,10 @@ struct ChartSeries {
   std::string color = "#1f77b4";  // "#rrggbb"
   std::string marker = "circle";  // circle | square | triangle | diamond | none
   bool line = true;               // join the points in the given order
-  bool break_at_gaps = false;     // a point that cannot be drawn ends the line (else the line skips it)
   bool dashed = false;
   bool label_points = false;
   std::vector<ChartPoint> points;
+  bool break_at_gaps = false;  // a point that cannot be drawn ends the line (else the line skips it)
 };
 
 // A horizontal (y = value) or vertical (x = value) dashed reference line.

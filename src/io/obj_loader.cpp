@@ -60,8 +60,8 @@ constexpr double kMaxCoordinate = 1e15;
 constexpr float kMaxCoefficient = 1e3f;
 constexpr float kMaxShininess = 1e4f;
 // Peak memory per triangle while loading, on top of the file buffer
-// (tinyobj's faces and corners, then the output mesh): measured as peak RSS
-// ~185 bytes per triangle for 1M-triangle OBJs with and without normals.
+// (tinyobj's faces and corners, then the output mesh), with a small margin
+// over the peak RSS recorded in docs/performance.md.
 constexpr std::uint64_t kBytesPerTriangle = 192;
 constexpr std::size_t kMaxTinyobjWarnings = 10;
 constexpr std::uint32_t kNone = 0xffffffffu;
@@ -1206,34 +1206,23 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
                    " face corners, which got their triangle's face normal instead");
     }
   } else if (!crease) {
-    // Area-weighted smooth normals per OBJ position (the rule of
-    // compute_smooth_normals in mesh.cpp, but shared by all the mesh
-    // vertices of a position, whatever their material).
-    std::vector<glm::dvec3> sum(nv, glm::dvec3(0.0));
-    std::vector<std::uint32_t> first_tri(nv, kNone);
+    // Smooth normals per OBJ position (compute_smooth_normals, mesh.h: the
+    // area-weighted rule the tests check), shared by all the mesh vertices
+    // of a position, whatever their material.
+    Mesh by_position;
+    by_position.positions.resize(nv);
+    for (std::size_t p = 0; p < nv; ++p) by_position.positions[p] = pos[p];
+    by_position.triangles.reserve(scan.triangles);
     fan([&](const tinyobj::index_t& a, const tinyobj::index_t& b, const tinyobj::index_t& d, std::uint32_t mat) {
-      const auto t = static_cast<std::uint32_t>(mesh.triangles.size());
       const glm::uvec3 p(a.vertex_index, b.vertex_index, d.vertex_index);
-      const glm::dvec3 c = face_cross(pos[p.x], pos[p.y], pos[p.z]);
+      by_position.triangles.push_back(p);
       glm::uvec3 tri;
-      for (int j = 0; j < 3; ++j) {
-        sum[p[j]] += c;
-        if (first_tri[p[j]] == kNone) first_tri[p[j]] = t;
-        tri[j] = vertices.get(p[j], 0, mat, glm::vec3(0.0f));
-      }
+      for (int j = 0; j < 3; ++j) tri[j] = vertices.get(p[j], 0, mat, glm::vec3(0.0f));
       mesh.triangles.push_back(tri);
     });
-    for (std::uint32_t p = 0; p < nv; ++p) {
-      if (vertices.first(p) == kNone) continue;  // unused position
-      glm::vec3 n;
-      if (!unit(sum[p], n)) {  // faces cancel: the first face's normal, or +Z
-        const glm::uvec3 t = mesh.triangles[first_tri[p]];
-        if (!unit(face_cross(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]), n)) {
-          n = glm::vec3(0.0f, 0.0f, 1.0f);
-        }
-      }
-      for (std::uint32_t v = vertices.first(p); v != kNone; v = vertices.next(v)) mesh.normals[v] = n;
-    }
+    compute_smooth_normals(by_position);
+    for (std::uint32_t p = 0; p < nv; ++p)
+      for (std::uint32_t v = vertices.first(p); v != kNone; v = vertices.next(v)) mesh.normals[v] = by_position.normals[p];
   } else {
     std::vector<glm::uvec3> tris;
     std::vector<std::uint32_t> mats;

@@ -19,13 +19,14 @@
 #include "cli_shell.h"
 #include "scratch.h"
 #include "shadelab/analytic.h"
-#include "shadelab/budget.h"
-#include "shadelab/convergence.h"
+#include "shadelab/lab/budget.h"
+#include "shadelab/lab/convergence.h"
 #include "shadelab/diff.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/lod.h"
 #include "shadelab/obj_loader.h"
+#include "shadelab/obj_writer.h"
 #include "shadelab/scene_file.h"
 
 namespace shadelab {

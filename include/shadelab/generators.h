@@ -45,25 +45,10 @@ Mesh make_plane(glm::vec3 center, float size, int subdiv, Diagonal diagonal = Di
 // with the reason.
 inline constexpr long long kMaxGeneratedTriangles = 50'000'000;
 
-// Writes a mesh as OBJ (v, vt when the mesh has uvs, vn; faces v/vt/vn,
-// v//vn, v/vt or v), numbers in the shortest form that reads back to the same
-// float. Each line of `header_comment` becomes a "# " line. With `mtllib`,
-// the file names that MTL and its faces use its material `usemtl`. The file
-// is replaced atomically. Throws OutputError.
-void write_obj(const std::string& path, const Mesh& mesh, const std::string& header_comment,
-               bool write_normals = true, const std::string& mtllib = "", const std::string& usemtl = "");
-
 // A checker texture for generated models: `squares` x `squares` squares of
 // kCheckerTexels texels each, alternating light and dark, starting light at
 // the bottom-left (u = v = 0). Bottom-up RGB texels, as make_texture takes them.
 inline constexpr int kCheckerTexels = 16;
 std::vector<glm::vec3> checker_texels(int squares);
-
-// Writes `obj_path` with its material beside it: STEM.mtl naming map_Kd
-// STEM_checker.png, and that PNG (checker_texels(squares)). The PNG and MTL
-// are written first, each atomically, so the OBJ never names a file that is
-// not there. The mesh must have uvs. Returns the three paths written.
-std::vector<std::string> write_checker_obj(const std::string& obj_path, const Mesh& mesh,
-                                           const std::string& header_comment, bool write_normals, int squares);
 
 }  // namespace shadelab

@@ -9,27 +9,9 @@
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/image_io.h"
+#include "shadelab/obj_writer.h"
 
 namespace shadelab {
-
-namespace {
-
-// Light and dark squares: mid-range texels, so the textured surface is
-// neither blown out where lit nor black in shade (the issue 14 measures).
-const glm::vec3 kLight(0.92f, 0.90f, 0.84f);
-const glm::vec3 kDark(0.16f, 0.34f, 0.62f);
-
-}  // namespace
-
-std::vector<glm::vec3> checker_texels(int squares) {
-  if (squares < 1 || squares > 256) throw UsageError("--checker must be in [1, 256] squares, got " + std::to_string(squares));
-  const int side = squares * kCheckerTexels;
-  std::vector<glm::vec3> texels(static_cast<std::size_t>(side) * side);
-  for (int j = 0; j < side; ++j)
-    for (int i = 0; i < side; ++i)
-      texels[static_cast<std::size_t>(j) * side + i] = (i / kCheckerTexels + j / kCheckerTexels) % 2 == 0 ? kLight : kDark;
-  return texels;
-}
 
 std::vector<std::string> write_checker_obj(const std::string& obj_path, const Mesh& mesh,
                                            const std::string& header_comment, bool write_normals, int squares) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -28,6 +29,12 @@ std::uint8_t to_byte(float v);
 // The PNG file write_color writes for a .png path, in memory (a notebook's
 // inline image, the server's answers). Throws OutputError.
 std::vector<std::uint8_t> encode_png(int width, int height, const std::vector<glm::vec3>& rgb);
+// The same for an Image, with optional tEXt chunks (keyword, text) after IHDR
+// (the contact sheets' captions).
+std::vector<std::uint8_t> encode_png(const Image& image,
+                                     const std::vector<std::pair<std::string, std::string>>& text_chunks = {});
+// The tEXt chunks of a PNG file's bytes (empty if none or not a PNG).
+std::vector<std::pair<std::string, std::string>> png_text_chunks(const std::vector<std::uint8_t>& png);
 
 // Writes by extension: .png, .pfm or .hdr. Throws OutputError.
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -67,6 +68,28 @@ void append_to_vector(void* context, void* data, int size) {
   auto* out = static_cast<std::vector<unsigned char>*>(context);
   const auto* bytes = static_cast<const unsigned char*>(data);
   out->insert(out->end(), bytes, bytes + size);
+}
+
+std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0xFFFFFFFFu) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  return crc;
+}
+
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<std::uint8_t>(v >> s));
+}
+
+std::uint32_t get_u32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) | (std::uint32_t(b[at + 2]) << 8) | b[at + 3];
 }
 
 void write_png(const std::string& path, int width, int height, int channels, const std::vector<unsigned char>& pixels) {
@@ -343,6 +366,45 @@ std::vector<std::uint8_t> encode_png(int width, int height, const std::vector<gl
   if (!stbi_write_png_to_func(append_to_vector, &encoded, width, height, 3, bytes.data(), width * 3))
     throw OutputError("PNG encoding failed");
   return encoded;
+}
+
+std::vector<std::uint8_t> encode_png(const Image& image, const std::vector<std::pair<std::string, std::string>>& text_chunks) {
+  std::vector<std::uint8_t> png = encode_png(image.width, image.height, image.rgb);
+  if (text_chunks.empty()) return png;
+  std::vector<std::uint8_t> chunks;
+  for (const auto& [key, value] : text_chunks) {
+    std::vector<std::uint8_t> body = {'t', 'E', 'X', 't'};
+    const std::string k = key.substr(0, 79);
+    body.insert(body.end(), k.begin(), k.end());
+    body.push_back(0);
+    for (char c : value) body.push_back(static_cast<std::uint8_t>(c));
+    put_u32(chunks, static_cast<std::uint32_t>(body.size() - 4));
+    chunks.insert(chunks.end(), body.begin(), body.end());
+    put_u32(chunks, crc32(body.data(), body.size()) ^ 0xFFFFFFFFu);
+  }
+  constexpr std::size_t kAfterIhdr = 8 + 4 + 4 + 13 + 4;
+  png.insert(png.begin() + kAfterIhdr, chunks.begin(), chunks.end());
+  return png;
+}
+
+std::vector<std::pair<std::string, std::string>> png_text_chunks(const std::vector<std::uint8_t>& png) {
+  std::vector<std::pair<std::string, std::string>> out;
+  static constexpr std::uint8_t kSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (png.size() < 8 || !std::equal(kSig, kSig + 8, png.begin())) return out;
+  std::size_t at = 8;
+  while (at + 12 <= png.size()) {
+    const std::uint32_t len = get_u32(png, at);
+    if (at + 12 + len > png.size()) break;
+    const std::string type(png.begin() + std::ptrdiff_t(at + 4), png.begin() + std::ptrdiff_t(at + 8));
+    if (type == "tEXt") {
+      const auto b = png.begin() + std::ptrdiff_t(at + 8), e = b + len;
+      const auto nul = std::find(b, e, std::uint8_t(0));
+      out.emplace_back(std::string(b, nul), nul == e ? std::string() : std::string(nul + 1, e));
+    }
+    if (type == "IEND") break;
+    at += 12 + len;
+  }
+  return out;
 }
 
 void write_color(const std::string& path, int width, int height, const std::vector<glm::vec3>& rgb) {

@@ -1,8 +1,8 @@
 // Contact sheets: rows of image panels with captions and a title, written as
 // an SVG that embeds each panel as a base64 PNG (captions are SVG text) or as
 // one PNG with the captions drawn by the built-in bitmap font (and also
-// stored as PNG tEXt chunks). Plus the pieces: base64, in-memory PNG
-// encoding, box-filter downsampling for super-sampled renders.
+// stored as PNG tEXt chunks). Plus the pieces: base64 and box-filter
+// downsampling for super-sampled renders; PNG encoding is image_io.h's.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -32,13 +32,6 @@ struct ContactSheet {
 std::string base64_encode(const std::uint8_t* data, std::size_t size);
 std::string base64_encode(const std::vector<std::uint8_t>& data);
 std::vector<std::uint8_t> base64_decode(std::string_view text);
-
-// PNG bytes of an RGB image (values clamped and rounded as every 8-bit output),
-// with optional tEXt chunks (keyword, text) after IHDR.
-std::vector<std::uint8_t> encode_png(const Image& image,
-                                     const std::vector<std::pair<std::string, std::string>>& text_chunks = {});
-// The tEXt chunks of a PNG file's bytes (empty if none or not a PNG).
-std::vector<std::pair<std::string, std::string>> png_text_chunks(const std::vector<std::uint8_t>& png);
 
 // Every `factor` x `factor` block of `frame`'s color averaged into one pixel
 // (the frame's size must be a multiple of factor).

@@ -108,12 +108,21 @@ add_library(shadelab_serve STATIC
 target_include_directories(shadelab_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab_serve PUBLIC shadelab::core PkgConfig::HTTPLIB PRIVATE shadelab_flags nlohmann_json::nlohmann_json)
 
+# The CLI's flag groups and scene-request path: one library, so the tests
+# iterate the same registry of shared flags the subcommands use.
+add_library(shadelab_cli_flags STATIC
+  cli/cli_common.cpp
+  cli/flag_groups.cpp
+  cli/scene_flags.cpp
+  cli/scene_request.cpp
+  cli/limit_flags.cpp
+)
+target_include_directories(shadelab_cli_flags PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_cli_flags PUBLIC shadelab::core PRIVATE shadelab_flags CLI11::CLI11)
+
 # The command-line tool on top of the library.
 add_executable(shadelab
   cli/main.cpp
-  cli/cli_common.cpp
-  cli/scene_flags.cpp
-  cli/limit_flags.cpp
   cli/render_command.cpp
   cli/gen_command.cpp
   cli/diff_command.cpp
@@ -127,7 +136,8 @@ add_executable(shadelab
   cli/serve_command.cpp
 )
 target_include_directories(shadelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab PRIVATE shadelab::core shadelab_serve shadelab_flags CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shadelab PRIVATE shadelab::core shadelab_cli_flags shadelab_serve shadelab_flags CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 # Plugins (--plugin) resolve shadelab's symbols from the executable.
 set_target_properties(shadelab PROPERTIES ENABLE_EXPORTS ON)
 

@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB SHADELAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(shadelab_tests ${SHADELAB_TEST_SOURCES})
 target_include_directories(shadelab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab_tests PRIVATE shadelab::core shadelab_serve shadelab_flags GTest::gtest_main
+target_link_libraries(shadelab_tests PRIVATE shadelab::core shadelab_serve shadelab_cli_flags shadelab_flags GTest::gtest_main
                       tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB OpenMP::OpenMP_CXX)
 target_compile_definitions(shadelab_tests PRIVATE
   SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -16,7 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
-#include "cli/scene_flags.h"
+#include "cli/flag_groups.h"
 #include "core/strict_parse.h"
 #include "shadelab/bench.h"
 #include "shadelab/error.h"
@@ -29,8 +29,8 @@ namespace {
 struct Args {
   std::string preset, out, chart, shapes, levels, modes, sizes, rigs, lighting, shard;
   std::vector<std::string> models, params;
+  ThreadsFlag threads;
   bool quick = false, quiet = false;
-  int threads = 0;
   std::optional<int> frames, warmup;
   double target_rmse = 0.001;
   std::optional<double> highlight_threshold;
@@ -62,17 +62,11 @@ std::vector<std::string> split_shapes(const std::string& s) {
 }
 
 int run(const Args& a) {
-  if (a.out.empty()) throw UsageError("bench: --out DIR is required");
   if (a.quick && !a.preset.empty() && a.preset != "quick")
     throw UsageError("--quick is --preset quick; it cannot be combined with --preset " + a.preset);
   BenchConfig c = bench_preset(a.quick ? "quick" : a.preset.empty() ? "default" : a.preset);
-  std::vector<int> levels;
-  if (!a.levels.empty()) {
-    for (float v : parse_float_list(a.levels, "--levels")) {
-      if (v < 3 || v > 4096 || v != std::floor(v)) throw UsageError("--levels: each level is an integer in [3, 4096]");
-      levels.push_back(static_cast<int>(v));
-    }
-  }
+  c.threads = a.threads.parse();
+  const std::vector<int> levels = a.levels.empty() ? std::vector<int>{} : parse_levels(a.levels);
   if (!a.shapes.empty()) {
     c.shapes.clear();
     if (a.shapes != "none") {
@@ -90,14 +84,7 @@ int run(const Args& a) {
     b.name = std::filesystem::path(m).filename().string();
     c.shapes.push_back(b);
   }
-  if (!a.modes.empty()) {
-    c.modes.clear();
-    for (const std::string& m : split(a.modes)) {
-      Shading s;
-      if (!parse_shading(m, s) || s == Shading::mask) throw UsageError("--modes: unknown mode '" + m + "' (flat, gouraud, phong)");
-      c.modes.push_back(s);
-    }
-  }
+  if (!a.modes.empty()) c.modes = parse_modes(a.modes, "--modes");
   if (!a.sizes.empty()) {
     c.sizes.clear();
     for (const std::string& s : split(a.sizes)) c.sizes.push_back(parse_size(s));
@@ -110,23 +97,18 @@ int run(const Args& a) {
     }
   }
   if (!a.lighting.empty()) {
-    if (!has_illumination_model(a.lighting)) throw UsageError("unknown --lighting '" + a.lighting + "'");
+    check_lighting(a.lighting);
     c.lighting = a.lighting;
   }
-  for (const std::string& p : a.params) set_material_param(c.params, parse_param_flag(p));
+  apply_param_flags(a.params, c.lighting, c.params);
   if (!a.shard.empty()) c.shard = parse_bench_shard(a.shard);
   if (a.frames) c.frames = *a.frames;
   if (a.warmup) c.warmup = *a.warmup;
   if (a.highlight_threshold) c.highlight_threshold = *a.highlight_threshold;
-  c.threads = a.threads;
-  check_threads_flag(a.threads);
   if (!(c.highlight_threshold >= 0 && c.highlight_threshold < 1))
     throw UsageError("--highlight-threshold must be in [0, 1)");
   if (!(a.target_rmse > 0) || !std::isfinite(a.target_rmse)) throw UsageError("--target-rmse must be > 0");
-  if (!a.chart.empty()) {
-    const std::string ext = std::filesystem::path(a.chart).extension().string();
-    if (ext != ".svg" && ext != ".png") throw UsageError("--chart: the extension must be .svg or .png, got '" + a.chart + "'");
-  }
+  check_output_file(a.chart, "--chart", {".svg", ".png"});
 
   const MachineInfo machine = machine_info();
   const bool tty = isatty(STDERR_FILENO);
@@ -256,21 +238,21 @@ void add_bench_command(CLI::App& app, int& exit_code) {
               kExitCodesHelp);
   cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
   cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
-  cmd->add_option("-o,--out", a->out, "output directory (required)");
+  cmd->add_option("-o,--out", a->out, "output directory")->required();
   cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the tessellation levels (each with all its modes) "
                                        "whose index is K-1 mod N; join the folders with `bench merge`");
   cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");
   cmd->add_option("--model", a->models, "also time an OBJ model (repeatable; no analytic truth, so no error)");
   cmd->add_option("--shapes", a->shapes, "analytic shapes: sphere,torus or specs like sphere:0,0,0,1 ('none': models only)");
-  cmd->add_option("--levels", a->levels, "tessellation levels, e.g. 8,16,32 (sphere: L x L/2, about L^2 triangles)");
-  cmd->add_option("--modes", a->modes, "shading modes (default flat,gouraud,phong)");
+  add_levels_flag(*cmd, a->levels, "tessellation levels, e.g. 8,16,32 (sphere: L x L/2, about L^2 triangles)");
+  add_modes_flag(*cmd, a->modes);
   cmd->add_option("--sizes,--size", a->sizes, "image sizes WxH,WxH");
   cmd->add_option("--rigs", a->rigs, "light rigs: " + rigs);
-  cmd->add_option("--lighting", a->lighting, "illumination model (default blinn-phong)");
-  cmd->add_option("--param", a->params, kParamFlagHelp);
+  add_lighting_flag(*cmd, a->lighting);
+  add_param_flag(*cmd, a->params);
   cmd->add_option("--frames", a->frames, "timed frames per point (median, min, max)");
   cmd->add_option("--warmup", a->warmup, "untimed frames before them");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  add_threads_flag(*cmd, a->threads);
   cmd->add_option("--target-rmse", a->target_rmse, "the equal-error level the charts and summary use")->capture_default_str();
   cmd->add_option("--highlight-threshold", a->highlight_threshold,
                   "highlight region: truth's specular-only value above this (default 0.1)");

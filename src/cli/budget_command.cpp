@@ -1,6 +1,7 @@
 // `shadelab budget`: the cheapest configuration of a scene that meets an
-// error target (src/compare/budget.cpp). This file parses flags, resolves the
-// scene as `render` does, and writes the summary, JSON, charts and mesh.
+// error target (src/compare/budget.cpp). This file parses flags, builds the
+// scene through the scene-request path `render` uses, and writes the
+// summary, JSON, charts and mesh.
 #include <unistd.h>
 
 #include <charconv>
@@ -13,7 +14,10 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
+#include "cli/limit_flags.h"
 #include "cli/scene_flags.h"
+#include "cli/scene_request.h"
 #include "shadelab/budget.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
@@ -24,11 +28,13 @@ namespace shadelab::cli {
 namespace {
 
 struct Args {
-  std::string model, shape, scene_file, modes = "flat,gouraud,phong", region = "union";
+  std::string model, modes = "flat,gouraud,phong", region = "union";
   std::string target_rmse, target_max, target_over;
   std::string json, chart, write_mesh, out, lod_normals = "carried";
-  SceneFlags scene;
-  int steps = 16, min_level = 0, max_level = 1024, reference_samples = 16, max_ssaa = 1, frames = 5, threads = 0;
+  SceneFlags scene;   // the scene flag group (shared with render and compare)
+  LimitFlags limits;  // --max-* as render
+  ThreadsFlag threads;
+  int steps = 16, min_level = 0, max_level = 1024, reference_samples = 16, max_ssaa = 1, frames = 5;
   bool quiet = false;
 };
 
@@ -73,28 +79,6 @@ BudgetTarget parse_target(const Args& a) {
   return t;
 }
 
-void check_extension(const std::string& path, const char* flag, const std::vector<std::string>& allowed) {
-  if (path.empty()) return;
-  const std::string ext = std::filesystem::path(path).extension().string();
-  for (const std::string& e : allowed)
-    if (ext == e) return;
-  std::string list;
-  for (const std::string& e : allowed) list += (list.empty() ? "" : ", ") + e;
-  throw UsageError(std::string(flag) + ": the file must end in " + list + ", got '" + path + "'");
-}
-
-// Outputs are checked before the search, so a typo fails in milliseconds
-// rather than after a minute of renders.
-void check_folder(const std::string& path, const char* flag) {
-  if (path.empty()) return;
-  std::error_code ec;
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!std::filesystem::is_directory(dir, ec))
-    throw OutputError(path + ": the folder '" + dir.string() + "' does not exist (" + flag + ")");
-  if (std::filesystem::is_directory(path, ec)) throw OutputError(path + ": is a directory (" + flag + ")");
-}
-
 // F.svg -> F_time.svg: the second chart (error against time) beside the first.
 std::string time_chart_path(const std::string& chart) {
   const std::filesystem::path p(chart);
@@ -102,19 +86,13 @@ std::string time_chart_path(const std::string& chart) {
 }
 
 int run(const Args& a) {
-  if (!a.model.empty() && !a.shape.empty()) throw UsageError("budget: give either a MODEL or --shape, not both");
-  check_threads_flag(a.threads);
-  check_extension(a.chart, "--chart", {".svg", ".png"});
-  check_extension(a.write_mesh, "--write-mesh", {".obj"});
-  check_extension(a.json, "--json", {".json"});
-  check_folder(a.chart, "--chart");
-  check_folder(a.write_mesh, "--write-mesh");
-  check_folder(a.json, "--json");
-  if (!a.write_mesh.empty() && !a.model.empty()) {
-    std::error_code ec;
-    if (std::filesystem::exists(a.write_mesh, ec) && std::filesystem::equivalent(a.write_mesh, a.model, ec))
-      throw UsageError("--write-mesh " + a.write_mesh + " is the input model; refusing to overwrite it");
-  }
+  SceneRequest req = build_scene_request(a.scene, a.limits, a.threads, a.model, glm::ivec2(400, 300));
+  // Outputs are checked before the search, so a typo fails in milliseconds
+  // rather than after a minute of renders.
+  check_output_file(a.chart, "--chart", {".svg", ".png"});
+  check_output_file(a.write_mesh, "--write-mesh", {".obj"});
+  check_output_file(a.json, "--json", {".json"});
+  for (const std::string& out : {a.chart, a.write_mesh, a.json}) refuse_overwriting_inputs(out, a.scene, req);
 
   BudgetConfig c;
   c.target = parse_target(a);
@@ -126,25 +104,10 @@ int run(const Args& a) {
   else if (a.lod_normals == "creased") c.lod.normals = LodNormals::creased;
   else throw UsageError("--lod-normals must be 'carried', 'recomputed' or 'creased', got '" + a.lod_normals + "'");
 
-  SceneSpec spec;
-  if (!a.scene_file.empty()) spec = parse_scene_json(a.scene_file);
-  SceneSpec from_flags;
-  apply_scene_flags(a.scene, from_flags);
-  if (!a.model.empty()) from_flags.model = a.model;
-  merge_spec(spec, from_flags);
-  if (!spec.width && a.scene.size.empty()) spec.width = 400, spec.height = 300;
-  if (!a.shape.empty()) {
-    if (spec.model) throw UsageError("budget: the scene names a model; --shape budgets an analytic surface instead");
-    c.shape = parse_shape(a.shape);
-    frame_spec_for_shape(*c.shape, spec);
-  } else if (!spec.model) {
-    throw UsageError("budget: give a MODEL.obj or --shape sphere:...|torus:...|plane:...");
-  }
+  if (req.shape) c.shape = req.shape;
+  else if (!req.spec.model) throw UsageError("budget: give a MODEL.obj or --shape sphere:...|torus:...|plane:...");
   if (a.min_level == 0 && c.shape) c.min_level = c.shape->kind == AnalyticShape::Kind::plane ? 1 : 3;  // not given
-  RenderSettings base;
-  base.threads = a.threads;
-  ResolvedScene rs = resolve_scene(spec, base, Limits{});
-  for (const std::string& w : rs.warnings) warn(w);
+  ResolvedScene rs = resolve_request(req);
   c.scene = std::move(rs.scene);
   c.settings = rs.settings;
 
@@ -170,7 +133,7 @@ int run(const Args& a) {
   const std::string summary = budget_summary(c, r);
   std::cout << summary;
   MachineInfo m = machine;
-  m.threads = a.threads;
+  m.threads = req.base.threads;
   const std::string json = budget_json(c, r, m, command_line("shadelab budget"));
   auto write_text = [](const std::string& path, const std::string& text) { write_file_atomic(path, text.data(), text.size()); };
   auto write_mesh = [&](const std::string& path) {
@@ -217,14 +180,12 @@ void add_budget_command(CLI::App& app, int& exit_code) {
                           "--chart F.svg also writes F_time.svg (error against frame time). Scene flags as for render.\n") +
               kExitCodesHelp);
   cmd->add_option("model", a->model, "OBJ model (levels of detail are searched)");
-  cmd->add_option("--shape", a->shape, "analytic shape (tessellation levels are searched): sphere:CX,CY,CZ,R | torus:CX,CY,CZ,R,r | plane:CX,CY,CZ,SIZE");
-  cmd->add_option("--scene", a->scene_file, "scene JSON file (flags override it)");
-  add_scene_flags(*cmd, a->scene, "WxH (default 400x300)");
+  add_scene_flags(*cmd, a->scene, {"WxH (default 400x300)", "an analytic surface (tessellation levels are searched)"});
   cmd->add_option("--target-rmse", a->target_rmse, "target: RMSE at most E (E > 0; 1/255 form accepted)");
   cmd->add_option("--target-max", a->target_max, "target: largest channel error at most E");
   cmd->add_option("--target-over", a->target_over, "target: at most P percent of pixels differ by more than T, as T:P (e.g. 1/255:0.5)");
   cmd->add_option("--region", a->region, "union (every pixel either image covers; default) | common (pixels both cover)")->capture_default_str();
-  cmd->add_option("--modes", a->modes, "comma-separated: flat,gouraud,phong")->capture_default_str();
+  add_modes_flag(*cmd, a->modes);
   cmd->add_option("--steps", a->steps, "MODEL: budgets in the level-of-detail ladder, 2..256")->capture_default_str();
   cmd->add_option("--min-level", a->min_level, "--shape: smallest tessellation level searched (default 3; plane 1)");
   cmd->add_option("--max-level", a->max_level, "--shape: largest tessellation level searched, <= 4096")->capture_default_str();
@@ -238,7 +199,8 @@ void add_budget_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--chart", a->chart, "error against triangles (.svg or .png), and F_time.svg against time");
   cmd->add_option("--write-mesh", a->write_mesh, "write the recommended mesh (with normals) as OBJ");
   cmd->add_option("--out", a->out, "folder for budget.json, summary.txt, the charts and recommended.obj");
-  cmd->add_option("--threads", a->threads, "worker threads (default 0: all cores)");
+  add_threads_flag(*cmd, a->threads);
+  add_limit_flags(*cmd, a->limits, LimitSet::renders);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
 }

@@ -40,12 +40,6 @@ int guarded(const std::function<int()>& body) {
 
 void warn(const std::string& message) { std::cerr << "shadelab: warning: " << message << "\n"; }
 
-void check_threads_flag(int threads) {
-  if (threads < 0 || threads > kMaxThreads)
-    throw UsageError("--threads: must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads) +
-                     " (0 = all cores)");
-}
-
 std::string command_line(const std::string& fallback) {
   std::ifstream in("/proc/self/cmdline", std::ios::binary);
   const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

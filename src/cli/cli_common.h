@@ -20,9 +20,6 @@ void warn(const std::string& message);  // "shadelab: warning: ..." on stderr
 // The closest of `candidates` to `word` (edit distance), or "" if none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
-// A --threads value: UsageError unless in [0, kMaxThreads] (0 = all cores).
-void check_threads_flag(int threads);
-
 // The command line as run (from /proc/self/cmdline, quoted where needed), for
 // JSON reports that say how to reproduce them; `fallback` when unreadable.
 std::string command_line(const std::string& fallback);

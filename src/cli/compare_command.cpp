@@ -1,8 +1,9 @@
 // `shadelab compare`: the same scene in several modes (and tessellations,
 // models, or the lecture's build-up of terms), as one labelled contact sheet,
 // with error heatmaps against the analytic reference when there is one.
-// Scene flags mean what they mean for `shadelab render` (same parsers, same
-// resolve_scene); only the default size is smaller (panels).
+// The scene comes through the scene-request path `shadelab render` uses
+// (same flags, same limits, same resolve_scene); only the default size is
+// smaller (panels).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,8 +16,10 @@
 #include <glm/geometric.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
+#include "cli/limit_flags.h"
 #include "cli/scene_flags.h"
-#include "core/strict_parse.h"
+#include "cli/scene_request.h"
 #include "shadelab/analytic.h"
 #include "shadelab/contact_sheet.h"
 #include "shadelab/convergence.h"
@@ -31,10 +34,12 @@ namespace {
 
 struct Args {
   std::vector<std::string> models;
-  std::string output, scene_file, shape, modes = "flat,gouraud,phong", levels, title;
-  SceneFlags scene;  // camera, lights, material, size, lighting (shared with render)
+  std::string output, modes = "flat,gouraud,phong", levels, title;
+  SceneFlags scene;   // the scene flag group (shared with render and budget)
+  LimitFlags limits;  // --max-* as render
+  ThreadsFlag threads;
   std::optional<double> heatmap_scale;
-  int threads = 0, ssaa = 1;
+  int ssaa = 1;
   bool terms_sequence = false, no_heatmaps = false;
 };
 
@@ -55,48 +60,29 @@ struct Renders {
   }
 };
 
+// A tessellation is held to --max-triangles as a loaded model is.
+void check_tessellation(const Mesh& mesh, int level, const Limits& limits) {
+  if (mesh.triangle_count() > limits.max_triangles)
+    throw LimitError("--levels " + std::to_string(level) + ": the tessellation has " + std::to_string(mesh.triangle_count()) +
+                     " triangles, over the limit of " + std::to_string(limits.max_triangles) + " (raise it with --max-triangles)");
+}
+
 std::string triangles_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " triangle" : " triangles"); }
 
 int run(const Args& a) {
-  if (a.models.empty() && a.shape.empty()) throw UsageError("give a MODEL (or several) or --shape; see shadelab compare --help");
-  if (!a.models.empty() && !a.shape.empty()) throw UsageError("give either MODEL files or --shape, not both");
-  if (!a.levels.empty() && a.shape.empty()) throw UsageError("--levels tessellates the analytic --shape; it needs --shape");
-  const std::string ext = std::filesystem::path(a.output).extension().string();
-  if (ext != ".svg" && ext != ".png") throw UsageError("-o: the contact sheet is .svg or .png, got '" + a.output + "'");
+  SceneRequest req = build_scene_request(a.scene, a.limits, a.threads, a.models.empty() ? "" : a.models.front(),
+                                         glm::ivec2(240, 180));
+  const std::vector<Shading> modes = parse_modes(a.modes, "--modes");
+  const std::vector<int> levels = parse_levels(a.levels.empty() ? "16" : a.levels);
+  if (a.models.empty() && !req.shape && !req.spec.model) throw UsageError("give a MODEL (or several) or --shape; see shadelab compare --help");
+  if (!a.levels.empty() && !req.shape) throw UsageError("--levels tessellates the analytic --shape; it needs --shape");
   if (a.ssaa < 1 || a.ssaa > 8) throw UsageError("--ssaa must be in [1, 8]");
   if (a.heatmap_scale && !(*a.heatmap_scale > 0 && std::isfinite(*a.heatmap_scale)))
     throw UsageError("--heatmap-scale must be a finite number > 0");
-  check_threads_flag(a.threads);
-  for (const std::string& m : a.models) {
-    std::error_code ec;
-    if (std::filesystem::exists(a.output, ec) && std::filesystem::equivalent(a.output, m, ec))
-      throw UsageError("output " + a.output + " is the input file " + m);
-  }
-
-  const std::vector<Shading> modes = parse_modes(a.modes, "--modes");
-  std::vector<int> levels;
-  if (!a.shape.empty()) {
-    for (float v : parse_float_list(a.levels.empty() ? "16" : a.levels, "--levels")) {
-      if (v < 3 || v > 4096 || v != std::floor(v)) throw UsageError("--levels: each level is an integer in [3, 4096]");
-      levels.push_back(static_cast<int>(v));
-    }
-  }
-
-  SceneSpec base_spec;
-  if (!a.scene_file.empty()) base_spec = parse_scene_json(a.scene_file);
-  SceneSpec from_flags;
-  apply_scene_flags(a.scene, from_flags);
-  merge_spec(base_spec, from_flags);
-  if (!base_spec.width && a.scene.size.empty()) base_spec.width = 240, base_spec.height = 180;
-  RenderSettings base;
-  base.threads = a.threads;
-
-  std::optional<AnalyticShape> shape;
-  if (!a.shape.empty()) {
-    if (base_spec.model) throw UsageError("the scene file names a model; --shape renders an analytic surface instead");
-    shape = parse_shape(a.shape);
-    frame_spec_for_shape(*shape, base_spec);
-  }
+  check_output_file(a.output, "-o", {".svg", ".png"});
+  refuse_overwriting_inputs(a.output, a.scene, req);
+  for (const std::string& m : a.models) refuse_overwriting_input(a.output, m);
+  const std::optional<AnalyticShape>& shape = req.shape;
 
   // What each row shows: a model, or the shape at one level.
   struct Subject {
@@ -105,26 +91,21 @@ int run(const Args& a) {
   };
   std::vector<Subject> subjects;
   if (shape) {
-    const ResolvedScene rs = resolve_scene(base_spec, base, Limits{});
-    for (const auto& w : rs.warnings) warn(w);
+    const ResolvedScene rs = resolve_request(req);
     for (int level : levels) {
       Subject s{"L" + std::to_string(level), rs};
       std::vector<Material> materials = s.resolved.scene.mesh.materials;
       s.resolved.scene.mesh = tessellate(*shape, level);
       s.resolved.scene.mesh.materials = materials;
+      check_tessellation(s.resolved.scene.mesh, level, req.limits);
       subjects.push_back(std::move(s));
     }
   } else {
-    for (const std::string& m : a.models) {
-      SceneSpec spec = base_spec;
-      spec.model = m;
-      Subject s{std::filesystem::path(m).filename().string(), resolve_scene(spec, base, Limits{})};
-      for (const auto& w : s.resolved.warnings) warn(w);
-      subjects.push_back(std::move(s));
-    }
+    for (const std::string& m : a.models.empty() ? std::vector<std::string>{*req.spec.model} : a.models)
+      subjects.push_back({std::filesystem::path(m).filename().string(), resolve_request(req, m)});
   }
 
-  Renders R{Renderer(base), a.ssaa};
+  Renders R{Renderer(req.base), a.ssaa};
   ContactSheet sheet;
   const RenderSettings& s0 = subjects.front().resolved.settings;
   std::string mode_list;
@@ -247,17 +228,16 @@ void add_compare_command(CLI::App& app, int& exit_code) {
               kExitCodesHelp);
   cmd->add_option("model", a->models, "OBJ file(s), one row each");
   cmd->add_option("-o,--output", a->output, "contact sheet: .svg or .png")->required();
-  cmd->add_option("--shape", a->shape, "analytic shape: sphere:CX,CY,CZ,R | torus:CX,CY,CZ,R,r | plane:CX,CY,CZ,SIZE");
-  cmd->add_option("--modes", a->modes, "comma-separated: flat,gouraud,phong")->capture_default_str();
-  cmd->add_option("--levels", a->levels, "with --shape: tessellation levels, one row each (default 16)");
+  add_modes_flag(*cmd, a->modes);
+  add_levels_flag(*cmd, a->levels, "with --shape: tessellation levels, one row each (default 16)");
   cmd->add_flag("--terms-sequence", a->terms_sequence, "rows of the build-up: mask, ambient, + diffuse, + specular");
   cmd->add_option("--ssaa", a->ssaa, "super-sample N x N per pixel for the panels (heatmaps stay at 1 sample)")->capture_default_str();
   cmd->add_option("--heatmap-scale", a->heatmap_scale, "error shown as white (default: the largest error on the sheet)");
   cmd->add_flag("--no-heatmaps", a->no_heatmaps, "with --shape: leave out the error heatmaps");
   cmd->add_option("--title", a->title, "sheet title (default: what is compared)");
-  cmd->add_option("--scene", a->scene_file, "scene JSON file (flags override it)");
-  add_scene_flags(*cmd, a->scene, "panel size WxH (default 240x180)");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  add_scene_flags(*cmd, a->scene, {"panel size WxH (default 240x180)", "rows of an analytic surface, tessellated at --levels"});
+  add_threads_flag(*cmd, a->threads);
+  add_limit_flags(*cmd, a->limits, LimitSet::renders);
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
 }
 

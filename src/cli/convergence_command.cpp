@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
-#include "cli/scene_flags.h"
+#include "cli/flag_groups.h"
 #include "core/strict_parse.h"
 #include "shadelab/convergence.h"
 #include "shadelab/error.h"
@@ -20,29 +20,20 @@ namespace {
 struct Args {
   std::string shape = "sphere:0,0,0,1", levels = "8,16,32,64,128,256", size = "400x300", lighting = "blinn-phong", format = "markdown";
   std::vector<std::string> params;  // --param NAME=VALUE
-  int threads = 0;
+  ThreadsFlag threads;
 };
 
 int run(const Args& a) {
-  check_threads_flag(a.threads);
-  const AnalyticShape shape = parse_shape(a.shape);
-  std::vector<int> levels;
-  for (float v : parse_float_list(a.levels, "--levels")) {
-    if (v < 3 || v > 4096 || v != static_cast<float>(static_cast<int>(v))) throw UsageError("--levels: each level is an integer in [3, 4096]");
-    levels.push_back(static_cast<int>(v));
-  }
   RenderSettings rs;
-  const glm::ivec2 wh = parse_size(a.size);
-  rs.width = wh.x, rs.height = wh.y, rs.lighting = a.lighting, rs.threads = a.threads;
+  rs.threads = a.threads.parse();
+  const std::vector<int> levels = parse_levels(a.levels);
+  check_lighting(a.lighting);
+  rs.lighting = a.lighting;
   Scene scene = reference_scene();
-  for (const std::string& p : a.params) set_material_param(scene.mesh.materials[0].params, parse_param_flag(p));
-  if (const IlluminationModel* model = find_illumination_model(rs.lighting)) {
-    try {
-      model_param_values(*model, scene.mesh.materials[0].params);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-  }
+  apply_param_flags(a.params, a.lighting, scene.mesh.materials[0].params);
+  const AnalyticShape shape = parse_shape(a.shape);
+  const glm::ivec2 wh = parse_size(a.size);
+  rs.width = wh.x, rs.height = wh.y;
   const auto rows = measure_convergence(shape, levels, scene, rs);
   if (a.format == "json") {
     nlohmann::json j = nlohmann::json::array();
@@ -78,12 +69,12 @@ void add_convergence_command(CLI::App& app, int& exit_code) {
   cmd->footer(std::string("Scene: eye (0,0,3), fov 45, point light (3,4,5), directional fill, k_d (0.8,0.3,0.2), k_s 0.6, m 40.\n") +
               kExitCodesHelp);
   cmd->add_option("--shape", a->shape, "sphere:CX,CY,CZ,R | torus:CX,CY,CZ,R,r | plane:CX,CY,CZ,SIZE")->capture_default_str();
-  cmd->add_option("--levels", a->levels, "tessellation levels (segments)")->capture_default_str();
+  add_levels_flag(*cmd, a->levels, "tessellation levels (segments)");
   cmd->add_option("--size", a->size, "image WxH")->capture_default_str();
-  cmd->add_option("--lighting", a->lighting, "illumination model")->capture_default_str();
-  cmd->add_option("--param", a->params, kParamFlagHelp);
+  add_lighting_flag(*cmd, a->lighting);
+  add_param_flag(*cmd, a->params);
   cmd->add_option("--format", a->format, "markdown | csv | json")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  add_threads_flag(*cmd, a->threads);
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/strict_parse.h"
 #include "shadelab/error.h"
+#include "shadelab/render.h"
 
 namespace shadelab::cli {
 namespace {
@@ -34,20 +35,22 @@ std::uint64_t count_flag(const std::string& text, const char* flag, std::uint64_
   return v;
 }
 
-void add_limit_flags(CLI::App& cmd, LimitFlags& f, LimitSet set) {
-  const Limits d;
+void add_limit_flags(CLI::App& cmd, LimitFlags& f, LimitSet set, const Limits& d) {
   cmd.add_option("--max-size", f.max_size,
                  "limit: image side in pixels (default " + std::to_string(d.max_image_side) + "; at most 32768)");
-  if (set == LimitSet::models) {
+  if (set >= LimitSet::meshes)
     cmd.add_option("--max-triangles", f.max_triangles, "limit: triangles after triangulation (default " + std::to_string(d.max_triangles) + ")");
+  if (set >= LimitSet::models)
     cmd.add_option("--max-file-mb", f.max_file_mb, "limit: input file size in MiB (default " + std::to_string(d.max_file_bytes >> 20) + ")");
-  }
   cmd.add_option("--max-memory-mb", f.max_memory_mb,
                  "limit: estimated memory in MiB (default " + std::to_string(d.max_memory_bytes >> 20) + ")");
-  if (set == LimitSet::models) {
+  if (set >= LimitSet::models) {
     cmd.add_option("--max-line", f.max_line, "limit: OBJ/MTL line length in bytes (default " + std::to_string(d.max_line_bytes) + ")");
     cmd.add_option("--max-corners", f.max_corners, "limit: corners of one face (default " + std::to_string(d.max_polygon_corners) + ")");
   }
+  if (set >= LimitSet::renders)
+    cmd.add_option("--max-fragments", f.max_fragments,
+                   "limit: covered pixels depth-tested in one frame (default " + std::to_string(kDefaultMaxFragments) + ")");
 }
 
 void apply_limit_flags(const LimitFlags& t, Limits& l) {
@@ -57,6 +60,10 @@ void apply_limit_flags(const LimitFlags& t, Limits& l) {
   if (!t.max_corners.empty()) l.max_polygon_corners = count_flag(t.max_corners, "--max-corners", 3, 1ull << 32);
   if (!t.max_file_mb.empty()) l.max_file_bytes = mib_flag(t.max_file_mb, "--max-file-mb");
   if (!t.max_memory_mb.empty()) l.max_memory_bytes = mib_flag(t.max_memory_mb, "--max-memory-mb");
+}
+
+std::uint64_t fragment_limit(const LimitFlags& t) {
+  return t.max_fragments.empty() ? kDefaultMaxFragments : count_flag(t.max_fragments, "--max-fragments", 1, ~0ull);
 }
 
 }  // namespace shadelab::cli

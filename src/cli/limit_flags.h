@@ -1,6 +1,7 @@
-// The resource-limit flags (--max-size, --max-memory-mb, ...) and the strict
-// number parsing behind them, shared by every subcommand that reads untrusted
-// input (render, diff), so each flag means the same and fails the same way.
+// The resource-limit flag group (--max-size, --max-memory-mb, ...) and the
+// strict number parsing behind it, shared by every subcommand that reads
+// untrusted input (render, compare, budget, diff, serve), so each flag means
+// the same and fails the same way.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -20,17 +21,21 @@ std::uint64_t count_flag(const std::string& text, const char* flag, std::uint64_
 // Limit flags arrive as text and are parsed by apply_limit_flags() (CLI11
 // would wrap "-1" into an unsigned limit, i.e. switch it off silently).
 struct LimitFlags {
-  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners;
+  std::string max_size, max_triangles, max_file_mb, max_memory_mb, max_line, max_corners, max_fragments;
 };
 
-// Which flags a subcommand offers: images only (--max-size, --max-memory-mb)
-// or everything a model adds (file size, triangles, line length, corners).
-enum class LimitSet { images, models };
+// Which flags a subcommand offers, each set including the one before:
+// images (--max-size, --max-memory-mb); meshes (+ --max-triangles, for
+// tessellations); models (+ --max-file-mb, --max-line, --max-corners, for
+// OBJ/MTL files); renders (+ --max-fragments, the renderer's work budget).
+enum class LimitSet { images, meshes, models, renders };
 
-// Registers the flags of `set` on `cmd`, with the defaults of Limits in the help.
-void add_limit_flags(CLI::App& cmd, LimitFlags& flags, LimitSet set);
+// Registers the flags of `set` on `cmd`, with the values of `defaults` in the help.
+void add_limit_flags(CLI::App& cmd, LimitFlags& flags, LimitSet set, const Limits& defaults = Limits{});
 
 // Sets the limits the given flags name. Throws UsageError naming the flag.
 void apply_limit_flags(const LimitFlags& flags, Limits& limits);
+// --max-fragments, or kDefaultMaxFragments when not given.
+std::uint64_t fragment_limit(const LimitFlags& flags);
 
 }  // namespace shadelab::cli

@@ -1,22 +1,36 @@
 #include "cli/scene_flags.h"
 
-#include <algorithm>
-
 #include <CLI/CLI.hpp>
-#include <glm/geometric.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
 #include "core/strict_parse.h"
 #include "shadelab/error.h"
-#include "shadelab/illumination.h"
 
 namespace shadelab::cli {
+namespace {
 
-void add_scene_flags(CLI::App& cmd, SceneFlags& f, const std::string& size_help) {
-  std::string models;
-  for (const auto& m : illumination_models()) models += (models.empty() ? "" : " | ") + m.name;
-  cmd.add_option("--lighting", f.lighting, "illumination model: " + models + " (default blinn-phong)");
-  cmd.add_option("--size", f.size, size_help);
+// A word of a small fixed set, through `parse`; "did you mean" otherwise.
+template <class T>
+T named_value(const std::string& text, const std::string& flag, bool (*parse)(const std::string&, T&),
+              const std::vector<std::string>& names) {
+  T value{};
+  if (parse(text, value)) return value;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  const std::string hint = closest(text, names);
+  throw UsageError("unknown " + flag + " '" + text + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") + " (" + list +
+                   ")");
+}
+
+}  // namespace
+
+void add_scene_flags(CLI::App& cmd, SceneFlags& f, const SceneFlagHelp& help) {
+  cmd.add_option("--scene", f.scene_file, "scene JSON file (flags override it)");
+  cmd.add_option("--shape", f.shape, help.shape + ": sphere:CX,CY,CZ,R | plane:CX,CY,CZ,SIZE | torus:CX,CY,CZ,R,r");
+  add_lighting_flag(cmd, f.lighting);
+  add_param_flag(cmd, f.params);
+  cmd.add_option("--size", f.size, help.size);
   cmd.add_option("--eye", f.eye, "camera position X,Y,Z (default: frames the model)");
   cmd.add_option("--target", f.target, "point looked at X,Y,Z");
   cmd.add_option("--up", f.up, "up vector X,Y,Z (default 0,1,0)");
@@ -28,20 +42,16 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& f, const std::string& size_help)
   cmd.add_option("--kd", f.kd, "diffuse reflectance k_d R,G,B (overrides MTL Kd)");
   cmd.add_option("--ks", f.ks, "specular reflectance k_s R,G,B (overrides MTL Ks)");
   cmd.add_option("--shininess", f.shininess, "specular exponent m (overrides MTL Ns)");
-  cmd.add_option("--param", f.params, kParamFlagHelp);
   cmd.add_option("--light", f.lights, "a light (repeatable; default: a key and a fill light)");
   cmd.add_option("--background", f.background, "background color R,G,B (default 0,0,0)");
   cmd.add_flag("--cull", f.cull, "cull back faces (default off, as OpenGL)");
-}
-
-const char* const kParamFlagHelp =
-    "an illumination-model parameter NAME=VALUE on every material (repeatable; see `shadelab models`)";
-
-MaterialParam parse_param_flag(const std::string& text) {
-  const std::size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw UsageError("--param '" + text + "' must be NAME=VALUE, e.g. --param roughness=0.3");
-  return {text.substr(0, eq), parse_float_strict(text.substr(eq + 1), "--param " + text.substr(0, eq)), true};
+  cmd.add_option("--terms", f.terms, "any of ambient,diffuse,specular (default all)");
+  cmd.add_option("--two-sided", f.two_sided, "auto (default) | on (OpenGL's two-sided lighting: back faces lit with -n) | off");
+  cmd.add_option("--mtl", f.mtl, "policy (default: MTL values shown as viewers show them) | raw (Ka, Kd, Ks, Ns literally; docs/scene-format.md)");
+  cmd.add_option("--crease-angle", f.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
+  cmd.add_flag("--no-textures", f.no_textures, "ignore the MTL's texture maps (map_Kd, map_Ks, map_d): untextured materials");
+  cmd.add_option("--interpolation", f.interpolation, "perspective (default) | affine (teaching: screen-space)");
+  cmd.add_flag("--no-renormalize", f.no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
 }
 
 void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
@@ -69,34 +79,26 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
     s.height = wh.y;
   }
   if (!f.lighting.empty()) {
-    if (!has_illumination_model(f.lighting)) {
-      std::vector<std::string> names;
-      for (const auto& m : illumination_models()) names.push_back(m.name);
-      const std::string hint = closest(f.lighting, names);
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw UsageError("unknown --lighting '" + f.lighting + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                       " (" + list + ")");
-    }
+    check_lighting(f.lighting);
     s.lighting = f.lighting;
   }
   if (f.cull) s.cull_back_faces = true;
+  if (!f.terms.empty()) s.terms = parse_terms(f.terms);
+  if (!f.two_sided.empty()) s.two_sided = named_value<TwoSided>(f.two_sided, "--two-sided", parse_two_sided, {"on", "off", "auto"});
+  if (!f.mtl.empty()) s.mtl = named_value<MtlMapping>(f.mtl, "--mtl", parse_mtl_mapping, {"policy", "raw"});
+  if (!f.crease.empty()) {
+    const float deg = parse_float_strict(f.crease, "--crease-angle");
+    if (!(deg >= 0.0f && deg <= 180.0f)) throw UsageError("--crease-angle must be in [0, 180] degrees");
+    s.crease_angle_deg = deg;
+  }
 }
 
-std::vector<Shading> parse_modes(const std::string& text, const std::string& flag) {
-  std::vector<Shading> modes;
-  std::string cur;
-  for (std::size_t i = 0; i <= text.size(); ++i) {
-    if (i < text.size() && text[i] != ',') {
-      cur += text[i];
-      continue;
-    }
-    Shading s;
-    if (!parse_shading(cur, s) || s == Shading::mask) throw UsageError(flag + ": unknown mode '" + cur + "' (flat, gouraud, phong)");
-    modes.push_back(s);
-    cur.clear();
-  }
-  return modes;
+void apply_setting_flags(const SceneFlags& f, RenderSettings& s) {
+  if (f.no_textures) s.textures = false;
+  if (f.no_renormalize) s.renormalize = false;
+  if (f.interpolation == "affine") s.perspective_correct = false;
+  else if (!f.interpolation.empty() && f.interpolation != "perspective")
+    throw UsageError("--interpolation must be 'perspective' or 'affine'");
 }
 
 }  // namespace shadelab::cli

@@ -12,6 +12,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
+#include "cli/limit_flags.h"
 #include "serve/api.h"
 #include "serve/http_server.h"
 #include "serve/model_dir.h"
@@ -23,28 +25,19 @@ namespace {
 
 struct ServeArgs {
   std::string host = "127.0.0.1", models;
-  int port = 8080, threads = 0, queue = 16, max_size = 0, http_threads = 32;
-  long long max_triangles = 0, max_memory_mb = 0, max_body_kb = 0, budget_ms = 0;
+  ThreadsFlag threads;
+  LimitFlags limits;  // --max-size, --max-triangles, --max-memory-mb: as render, with the server's defaults
+  int port = 8080, queue = 16, http_threads = 32;
+  long long max_body_kb = 0, budget_ms = 0;
 };
 
 int run(const ServeArgs& a) {
-  check_threads_flag(a.threads);
+  const int threads = a.threads.parse();
+  serve::ServeLimits limits;
+  apply_limit_flags(a.limits, limits.scene);
   if (a.port < 0 || a.port > 65535) throw UsageError("--port must be in [0, 65535] (0: any free port)");
   if (a.queue < 0 || a.queue > 10000) throw UsageError("--queue must be in [0, 10000]");
   if (a.http_threads < 2 || a.http_threads > 1024) throw UsageError("--http-threads must be in [2, 1024]");
-  serve::ServeLimits limits;
-  if (a.max_size) {
-    if (a.max_size < 1 || a.max_size > 16384) throw UsageError("--max-size must be in [1, 16384]");
-    limits.scene.max_image_side = a.max_size;
-  }
-  if (a.max_triangles) {
-    if (a.max_triangles < 1 || a.max_triangles > 50'000'000) throw UsageError("--max-triangles must be in [1, 50000000]");
-    limits.scene.max_triangles = static_cast<std::uint64_t>(a.max_triangles);
-  }
-  if (a.max_memory_mb) {
-    if (a.max_memory_mb < 1 || a.max_memory_mb > (1 << 20)) throw UsageError("--max-memory-mb must be in [1, 1048576]");
-    limits.scene.max_memory_bytes = static_cast<std::uint64_t>(a.max_memory_mb) << 20;
-  }
   if (a.max_body_kb) {
     if (a.max_body_kb < 1 || a.max_body_kb > 16384) throw UsageError("--max-body-kb must be in [1, 16384]");
     limits.max_body_bytes = static_cast<std::size_t>(a.max_body_kb) * 1024;
@@ -64,7 +57,7 @@ int run(const ServeArgs& a) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   serve::RenderQueue queue(1, static_cast<std::size_t>(a.queue));
-  const serve::Api api(std::move(models), limits, a.threads, queue);
+  const serve::Api api(std::move(models), limits, threads, queue);
   serve::HttpServer server(api, a.http_threads);
   const int port = server.bind(a.host, a.port);
   if (port < 0) throw UsageError("cannot listen on " + a.host + ":" + std::to_string(a.port) + " (in use, or not an address of this machine)");
@@ -102,12 +95,10 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--port", a->port, "TCP port (0: any free port)")->capture_default_str();
   cmd->add_option("--host", a->host, "address to bind; anything but loopback is reachable from outside (warned)")->capture_default_str();
   cmd->add_option("--models", a->models, "folder of OBJ models the page may show (only these files are read)");
-  cmd->add_option("--threads", a->threads, "render threads (default 0: all cores)");
+  add_threads_flag(*cmd, a->threads);
   cmd->add_option("--queue", a->queue, "renders that may wait for the renderer; more get 503 at once")->capture_default_str();
   cmd->add_option("--http-threads", a->http_threads, "connections served at once")->capture_default_str();
-  cmd->add_option("--max-size", a->max_size, "limit: image side in pixels (default 4096)");
-  cmd->add_option("--max-triangles", a->max_triangles, "limit: triangles of a model or tessellation (default 5000000)");
-  cmd->add_option("--max-memory-mb", a->max_memory_mb, "limit: estimated memory of one render in MiB (default 1024)");
+  add_limit_flags(*cmd, a->limits, LimitSet::meshes, serve::ServeLimits::server_scene_limits());
   cmd->add_option("--max-body-kb", a->max_body_kb, "limit: request body in KiB (default 256)");
   cmd->add_option("--time-budget-ms", a->budget_ms, "limit: one request's time, waiting included (default 10000)");
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });

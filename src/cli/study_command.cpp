@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
 #include "shadelab/error.h"
 #include "shadelab/studies.h"
 
@@ -16,7 +17,7 @@ namespace {
 struct Args {
   std::string name, out = ".";
   bool list = false;
-  int threads = 0;
+  ThreadsFlag threads;
 };
 
 void print_list() {
@@ -47,12 +48,12 @@ int run(const Args& a) {
     print_list();
     return kExitOk;
   }
-  check_threads_flag(a.threads);
+  const int threads = a.threads.parse();
   if (a.name.empty()) throw UsageError("name a study (shadelab study --list) or pass --list");
   const std::vector<std::string> names = selected(a.name);
   make_dir(a.out);
   for (const std::string& name : names) {
-    const StudyResult r = run_study(name, a.threads);
+    const StudyResult r = run_study(name, threads);
     write_study(r, a.out);
     std::printf("%s: %s\n", r.name.c_str(), r.summary.c_str());
     for (const auto& [key, value] : r.metrics) std::printf("  %-52s %.6g\n", key.c_str(), value);
@@ -73,7 +74,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
   cmd->add_option("name", a->name, "the study to run (see --list), or 'all'");
   cmd->add_flag("--list", a->list, "list the studies and exit");
   cmd->add_option("--out", a->out, "output directory (created if missing)")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "worker threads (default: all)");
+  add_threads_flag(*cmd, a->threads);
   cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
 }
 

@@ -1075,6 +1075,7 @@ ResolvedScene resolve(const SceneSpec& spec, const RenderSettings& base_settings
     options.limits = limits;
     if (spec.crease_angle_deg) options.crease_angle_deg = *spec.crease_angle_deg;
     options.mtl = spec.mtl.value_or(MtlMapping::policy);
+    options.textures = base_settings.textures;
     ObjLoadResult loaded = load_obj(*spec.model, options);
     sc.mesh = std::move(loaded.mesh);
     out.warnings.insert(out.warnings.end(), loaded.warnings.begin(), loaded.warnings.end());

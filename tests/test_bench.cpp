@@ -262,10 +262,12 @@ TEST_F(BenchCli, QuickSweepWritesCsvJsonAndCharts) {
 TEST_F(BenchCli, UsageErrorsExitTwoAndMissingModelsThree) {
   EXPECT_EQ(run_shell("bench --quick").code, 2) << "--out is required";
   for (const char* bad : {"--preset nope", "--quick --preset default", "--quick --modes mask", "--quick --levels 2",
-                          "--quick --rigs nope", "--quick --sizes 0x5", "--quick --chart c.pdf", "--quick --frames 0",
+                          "--quick --rigs nope", "--quick --sizes 0x5", "--quick --frames 0",
                           "--quick --bogus", "--quick --threads 100000", "--quick --target-rmse nan",
                           "--quick --highlight-threshold nan"})
     EXPECT_EQ(run_shell(std::string("bench ") + bad + " --out " + p("o")).code, 2) << bad;
+  // An output type no writer takes is an output error (exit 4), as for every command's outputs.
+  EXPECT_EQ(run_shell("bench --quick --chart c.pdf --out " + p("o")).code, 4);
   EXPECT_EQ(run_shell("bench --quick --model " + p("missing.obj") + " --out " + p("o")).code, 3);
   EXPECT_FALSE(fs::exists(p("o")));
 }
@@ -380,7 +382,7 @@ TEST_F(CompareCli, UsageErrorsExitTwoAndMissingInputThree) {
   EXPECT_EQ(run_shell("compare -o " + p("a.svg")).code, 2) << "neither model nor shape";
   EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --shape sphere:0,0,0,1 -o " + p("a.svg")).code, 2);
   EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --levels 8 -o " + p("a.svg")).code, 2);
-  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " -o " + p("a.jpg")).code, 2);
+  EXPECT_EQ(run_shell("compare " + model("cube.obj") + " -o " + p("a.jpg")).code, 4) << "an unsupported output type, as render";
   EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --modes flat,bogus -o " + p("a.svg")).code, 2);
   EXPECT_EQ(run_shell("compare " + model("cube.obj") + " --ssaa 0 -o " + p("a.svg")).code, 2);
   EXPECT_EQ(run_shell("compare --shape cone:1 -o " + p("a.svg")).code, 2);

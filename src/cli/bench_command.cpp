@@ -109,6 +109,7 @@ int run(const Args& a) {
     throw UsageError("--highlight-threshold must be in [0, 1)");
   if (!(a.target_rmse > 0) || !std::isfinite(a.target_rmse)) throw UsageError("--target-rmse must be > 0");
   check_output_file(a.chart, "--chart", {".svg", ".png"});
+  if (a.out.empty()) throw UsageError("bench: --out DIR is required");  // not CLI11's: `bench merge` has its own
 
   const MachineInfo machine = machine_info();
   const bool tty = isatty(STDERR_FILENO);
@@ -204,18 +205,18 @@ int run_merge(const MergeArgs& a) {
 
 void add_merge_command(CLI::App& bench, int& exit_code) {
   auto a = std::make_shared<MergeArgs>();
-  CLI::App* cmd = bench.add_subcommand("merge", "Join the output folders of `bench --shard K/N` runs into one sweep: CSV, JSON, charts");
-  cmd->footer(std::string("Reads DIR/results.json of each folder (results.csv is a flat copy of it). The folders must be shards of one\n"
-                          "sweep (the same grid, frames, threads and lighting) and hold each point once: otherwise exit 3 naming the\n"
-                          "folder and the point. Points no folder holds are listed and the merge fails (exit 1, nothing written)\n"
-                          "unless --allow-missing. Charts mark the points timed on each machine (host name and CPU model).\n"
-                          "docs/sweeps.md fans a sweep out with GNU parallel and with a Slurm job array.\n") +
-              kExitCodesHelp);
+  CLI::App* cmd =
+      add_command(bench, "merge", "Join the output folders of `bench --shard K/N` runs into one sweep: CSV, JSON, charts",
+                  "Reads DIR/results.json of each folder (results.csv is a flat copy of it). The folders must be shards of one\n"
+                  "sweep (the same grid, frames, threads and lighting) and hold each point once: otherwise exit 3 naming the\n"
+                  "folder and the point. Points no folder holds are listed and the merge fails (exit 1, nothing written)\n"
+                  "unless --allow-missing. Charts mark the points timed on each machine (host name and CPU model).\n"
+                  "docs/sweeps.md fans a sweep out with GNU parallel and with a Slurm job array.\n");
   cmd->add_option("dirs", a->dirs, "output folders of bench --shard runs")->required();
   cmd->add_option("-o,--out", a->out, "output directory of the merged sweep")->required();
   cmd->add_option("--target-rmse", a->target_rmse, "the equal-error level the charts use")->capture_default_str();
   cmd->add_flag("--allow-missing", a->allow_missing, "merge even if some points are in no folder (listed in results.json)");
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run_merge(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run_merge(*a); });
 }
 
 }  // namespace
@@ -238,7 +239,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
               kExitCodesHelp);
   cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
   cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
-  cmd->add_option("-o,--out", a->out, "output directory")->required();
+  cmd->add_option("-o,--out", a->out, "output directory (required)");
   cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the tessellation levels (each with all its modes) "
                                        "whose index is K-1 mod N; join the folders with `bench merge`");
   cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");

@@ -90,8 +90,8 @@ int run(const Args& a) {
   // Outputs are checked before the search, so a typo fails in milliseconds
   // rather than after a minute of renders.
   check_output_file(a.chart, "--chart", {".svg", ".png"});
-  check_output_file(a.write_mesh, "--write-mesh", {".obj"});
-  check_output_file(a.json, "--json", {".json"});
+  check_output_file(a.write_mesh, "--write-mesh", {".obj"}, "model");
+  check_output_file(a.json, "--json", {".json"}, "report");
   for (const std::string& out : {a.chart, a.write_mesh, a.json}) refuse_overwriting_inputs(out, a.scene, req);
 
   BudgetConfig c;
@@ -170,15 +170,16 @@ int run(const Args& a) {
 
 void add_budget_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("budget", "The cheapest configuration (mode, triangles, area-light samples, super-sampling) "
-                                               "whose image meets an error target against the best truth available");
-  cmd->footer(std::string("Per mode: the least geometry meeting the target (exponential search + bisection, the next smaller\n"
-                          "verified to fail), at every area-light sample count 1..N (when the scene has area lights) and\n"
-                          "super-sampling factor 1..K (--max-ssaa K > 1); each candidate timed; the fastest recommended.\n"
-                          "Reference: --shape: the ray-cast surface; MODEL: the original mesh in Phong. Area lights at\n"
-                          "--reference-samples^2, super-sampled K x K. Exit 1 (with the best error) when nothing meets the target.\n"
-                          "--chart F.svg also writes F_time.svg (error against frame time). Scene flags as for render.\n") +
-              kExitCodesHelp);
+  CLI::App* cmd =
+      add_command(app, "budget",
+                  "The cheapest configuration (mode, triangles, area-light samples, super-sampling) "
+                  "whose image meets an error target against the best truth available",
+                  "Per mode: the least geometry meeting the target (exponential search + bisection, the next smaller\n"
+                  "verified to fail), at every area-light sample count 1..N (when the scene has area lights) and\n"
+                  "super-sampling factor 1..K (--max-ssaa K > 1); each candidate timed; the fastest recommended.\n"
+                  "Reference: --shape: the ray-cast surface; MODEL: the original mesh in Phong. Area lights at\n"
+                  "--reference-samples^2, super-sampled K x K. Exit 1 (with the best error) when nothing meets the target.\n"
+                  "--chart F.svg also writes F_time.svg (error against frame time). Scene flags as for render.\n");
   cmd->add_option("model", a->model, "OBJ model (levels of detail are searched)");
   add_scene_flags(*cmd, a->scene, {"WxH (default 400x300)", "an analytic surface (tessellation levels are searched)"});
   cmd->add_option("--target-rmse", a->target_rmse, "target: RMSE at most E (E > 0; 1/255 form accepted)");
@@ -202,7 +203,7 @@ void add_budget_command(CLI::App& app, int& exit_code) {
   add_threads_flag(*cmd, a->threads);
   add_limit_flags(*cmd, a->limits, LimitSet::renders);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run(*a); });
 }
 
 }  // namespace shadelab::cli

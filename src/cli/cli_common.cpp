@@ -5,6 +5,8 @@
 #include <iterator>
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
 #include "core/suggest.h"
 #include "shadelab/error.h"
 #include "shadelab/render.h"
@@ -13,6 +15,16 @@ namespace shadelab::cli {
 
 const char* const kExitCodesHelp =
     "Exit codes: 0 success, 1 render/compare failure, 2 usage error, 3 input error, 4 output error.";
+
+CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& summary, const std::string& footer) {
+  CLI::App* cmd = parent.add_subcommand(name, summary);
+  cmd->footer(footer + kExitCodesHelp);
+  return cmd;
+}
+
+void on_run(CLI::App& cmd, int& exit_code, std::function<int()> body) {
+  cmd.callback([body = std::move(body), &exit_code] { exit_code = guarded(body); });
+}
 
 int guarded(const std::function<int()>& body) {
   try {

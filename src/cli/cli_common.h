@@ -27,6 +27,12 @@ std::string command_line(const std::string& fallback);
 // The text appended to every --help: exit codes.
 extern const char* const kExitCodesHelp;
 
+// A subcommand of `parent` whose --help ends with `footer` (if any) and the
+// exit codes.
+CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& summary, const std::string& footer = "");
+// When `cmd` runs: `body` through guarded(), its exit code into `exit_code`.
+void on_run(CLI::App& cmd, int& exit_code, std::function<int()> body);
+
 // Each subcommand registers itself on the app. The callback stores its exit
 // code in `exit_code`.
 void add_render_command(CLI::App& app, int& exit_code);

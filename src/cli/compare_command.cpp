@@ -219,13 +219,14 @@ int run(const Args& a) {
 
 void add_compare_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("compare", "Render one scene in several modes (tessellations, models, terms) as a "
-                                                "labelled contact sheet, with error heatmaps against the analytic shape");
-  cmd->footer(std::string("Rows: one per MODEL, or per --levels of --shape (then each mode's error heatmap below it and the\n"
-                          "exact ray-cast render at the end). --terms-sequence: per mode, the lecture's build-up: unlit mask,\n"
-                          "ambient, + diffuse, + specular. Scene flags as for `shadelab render` (default size 240x180).\n"
-                          "Output: .svg (PNG panels embedded as base64, captions as SVG text) or .png (bitmap-font captions).\n") +
-              kExitCodesHelp);
+  CLI::App* cmd =
+      add_command(app, "compare",
+                  "Render one scene in several modes (tessellations, models, terms) as a "
+                  "labelled contact sheet, with error heatmaps against the analytic shape",
+                  "Rows: one per MODEL, or per --levels of --shape (then each mode's error heatmap below it and the\n"
+                  "exact ray-cast render at the end). --terms-sequence: per mode, the lecture's build-up: unlit mask,\n"
+                  "ambient, + diffuse, + specular. Scene flags as for `shadelab render` (default size 240x180).\n"
+                  "Output: .svg (PNG panels embedded as base64, captions as SVG text) or .png (bitmap-font captions).\n");
   cmd->add_option("model", a->models, "OBJ file(s), one row each");
   cmd->add_option("-o,--output", a->output, "contact sheet: .svg or .png")->required();
   add_modes_flag(*cmd, a->modes);
@@ -238,7 +239,7 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   add_scene_flags(*cmd, a->scene, {"panel size WxH (default 240x180)", "rows of an analytic surface, tessellated at --levels"});
   add_threads_flag(*cmd, a->threads);
   add_limit_flags(*cmd, a->limits, LimitSet::renders);
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run(*a); });
 }
 
 }  // namespace shadelab::cli

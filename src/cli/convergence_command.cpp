@@ -65,9 +65,9 @@ int run(const Args& a) {
 
 void add_convergence_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("convergence", "Error of flat, Gouraud and Phong against the analytic shape, per tessellation level");
-  cmd->footer(std::string("Scene: eye (0,0,3), fov 45, point light (3,4,5), directional fill, k_d (0.8,0.3,0.2), k_s 0.6, m 40.\n") +
-              kExitCodesHelp);
+  CLI::App* cmd =
+      add_command(app, "convergence", "Error of flat, Gouraud and Phong against the analytic shape, per tessellation level",
+                  "Scene: eye (0,0,3), fov 45, point light (3,4,5), directional fill, k_d (0.8,0.3,0.2), k_s 0.6, m 40.\n");
   cmd->add_option("--shape", a->shape, "sphere:CX,CY,CZ,R | torus:CX,CY,CZ,R,r | plane:CX,CY,CZ,SIZE")->capture_default_str();
   add_levels_flag(*cmd, a->levels, "tessellation levels (segments)");
   cmd->add_option("--size", a->size, "image WxH")->capture_default_str();
@@ -75,7 +75,7 @@ void add_convergence_command(CLI::App& app, int& exit_code) {
   add_param_flag(*cmd, a->params);
   cmd->add_option("--format", a->format, "markdown | csv | json")->capture_default_str();
   add_threads_flag(*cmd, a->threads);
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run(*a); });
 }
 
 }  // namespace shadelab::cli

@@ -137,11 +137,12 @@ void apply_param_flags(const std::vector<std::string>& flags, const std::string&
   }
 }
 
-void check_output_file(const std::string& path, const std::string& flag, const std::vector<std::string>& allowed) {
+void check_output_file(const std::string& path, const std::string& flag, const std::vector<std::string>& allowed,
+                       const std::string& kind) {
   if (path.empty()) return;
   const std::string ext = lower_extension(path);
   if (std::find(allowed.begin(), allowed.end(), ext) == allowed.end())
-    throw OutputError(path + ": unsupported file type '" + ext + "' for " + flag + " (supported: " + joined(allowed) + ")");
+    throw OutputError(path + ": unsupported " + kind + " type '" + ext + "' for " + flag + " (supported: " + joined(allowed) + ")");
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw OutputError(path + ": is a directory (" + flag + ")");

@@ -49,10 +49,12 @@ void add_param_flag(CLI::App& cmd, std::vector<std::string>& params);
 void apply_param_flags(const std::vector<std::string>& flags, const std::string& lighting,
                        std::vector<MaterialParam>& params);
 
-// An output file named by `flag`: its extension (any case) among `allowed`,
-// its folder existing and writable, not a directory. OutputError otherwise.
-// Checked before anything is loaded or rendered, so a typo fails at once.
-void check_output_file(const std::string& path, const std::string& flag, const std::vector<std::string>& allowed);
+// An output file named by `flag`: its extension (any case) among `allowed`
+// ("unsupported KIND type" otherwise), its folder existing and writable, not
+// a directory. OutputError otherwise. Checked before anything is loaded or
+// rendered, so a typo fails at once.
+void check_output_file(const std::string& path, const std::string& flag, const std::vector<std::string>& allowed,
+                       const std::string& kind = "image");
 // UsageError when `output` is the file `input` (an input is never overwritten).
 void refuse_overwriting_input(const std::string& output, const std::string& input);
 

@@ -47,10 +47,9 @@ int run(bool as_json) {
 
 void add_models_command(CLI::App& app, int& exit_code) {
   auto as_json = std::make_shared<bool>(false);
-  CLI::App* cmd = app.add_subcommand("models", "List the illumination models (--lighting) with their parameters (--param)");
-  cmd->footer(kExitCodesHelp);
+  CLI::App* cmd = add_command(app, "models", "List the illumination models (--lighting) with their parameters (--param)");
   cmd->add_flag("--json", *as_json, "print JSON instead of text");
-  cmd->callback([as_json, &exit_code] { exit_code = guarded([&] { return run(*as_json); }); });
+  on_run(*cmd, exit_code, [as_json] { return run(*as_json); });
 }
 
 }  // namespace shadelab::cli

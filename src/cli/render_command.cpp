@@ -129,10 +129,10 @@ int run(RenderArgs& a) {
 
 void add_render_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render an OBJ model (or the built-in default scene) to an image");
-  cmd->footer(std::string("Lights: point:X,Y,Z:R,G,B[:KC,KL,KQ]  dir:X,Y,Z:R,G,B (toward the light)\n"
-                          "        spot:X,Y,Z:AX,AY,AZ:R,G,B:CUTOFF_DEG[:EXPONENT]\n"
-                          "        area:CX,CY,CZ:UX,UY,UZ:VX,VY,VZ:R,G,B[:NU,NV]\n") + kExitCodesHelp);
+  CLI::App* cmd = add_command(app, "render", "Render an OBJ model (or the built-in default scene) to an image",
+                              "Lights: point:X,Y,Z:R,G,B[:KC,KL,KQ]  dir:X,Y,Z:R,G,B (toward the light)\n"
+                              "        spot:X,Y,Z:AX,AY,AZ:R,G,B:CUTOFF_DEG[:EXPONENT]\n"
+                              "        area:CX,CY,CZ:UX,UY,UZ:VX,VY,VZ:R,G,B[:NU,NV]\n");
   cmd->add_option("model", args->model, "OBJ file (default: built-in UV sphere scene)");
   cmd->add_option("-o,--output", args->output, "output image: .png, .pfm or .hdr")->required();
   add_mode_flag(*cmd, args->mode);
@@ -143,7 +143,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
   cmd->add_option("--tile-size", args->tile, "tile side in pixels, 4..1024 (default 128; speed only, the image does not change)");
   add_limit_flags(*cmd, args->limits, LimitSet::renders);
-  cmd->callback([args, &exit_code]() { exit_code = guarded([&] { return run(*args); }); });
+  on_run(*cmd, exit_code, [args] { return run(*args); });
 }
 
 }  // namespace shadelab::cli

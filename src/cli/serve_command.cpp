@@ -90,8 +90,8 @@ int run(const ServeArgs& a) {
 
 void add_serve_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("serve", "Interactive comparison page: flat, Gouraud and Phong side by side in the browser");
-  cmd->footer(std::string("Open the printed URL. API and controls: docs/serve.md.\n") + kExitCodesHelp);
+  CLI::App* cmd = add_command(app, "serve", "Interactive comparison page: flat, Gouraud and Phong side by side in the browser",
+                              "Open the printed URL. API and controls: docs/serve.md.\n");
   cmd->add_option("--port", a->port, "TCP port (0: any free port)")->capture_default_str();
   cmd->add_option("--host", a->host, "address to bind; anything but loopback is reachable from outside (warned)")->capture_default_str();
   cmd->add_option("--models", a->models, "folder of OBJ models the page may show (only these files are read)");
@@ -101,7 +101,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   add_limit_flags(*cmd, a->limits, LimitSet::meshes, serve::ServeLimits::server_scene_limits());
   cmd->add_option("--max-body-kb", a->max_body_kb, "limit: request body in KiB (default 256)");
   cmd->add_option("--time-budget-ms", a->budget_ms, "limit: one request's time, waiting included (default 10000)");
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run(*a); });
 }
 
 }  // namespace shadelab::cli

@@ -68,14 +68,14 @@ int run(const Args& a) {
 
 void add_study_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("study", "Stability studies: where each shading method fails, measured (docs/stability.md)");
-  cmd->footer(std::string("Studies: highlight-motion, triangulation, mach-bands, normal-length, grazing, perspective, or all.\n") +
-              kExitCodesHelp);
+  CLI::App* cmd =
+      add_command(app, "study", "Stability studies: where each shading method fails, measured (docs/stability.md)",
+                  "Studies: highlight-motion, triangulation, mach-bands, normal-length, grazing, perspective, or all.\n");
   cmd->add_option("name", a->name, "the study to run (see --list), or 'all'");
   cmd->add_flag("--list", a->list, "list the studies and exit");
   cmd->add_option("--out", a->out, "output directory (created if missing)")->capture_default_str();
   add_threads_flag(*cmd, a->threads);
-  cmd->callback([a, &exit_code] { exit_code = guarded([&] { return run(*a); }); });
+  on_run(*cmd, exit_code, [a] { return run(*a); });
 }
 
 }  // namespace shadelab::cli

@@ -213,7 +213,7 @@ void add_merge_command(CLI::App& bench, int& exit_code) {
                   "unless --allow-missing. Charts mark the points timed on each machine (host name and CPU model).\n"
                   "docs/sweeps.md fans a sweep out with GNU parallel and with a Slurm job array.\n");
   cmd->add_option("dirs", a->dirs, "output folders of bench --shard runs")->required();
-  cmd->add_option("-o,--out", a->out, "output directory of the merged sweep")->required();
+  add_output_dir_flag(*cmd, a->out, "output directory of the merged sweep")->required();
   cmd->add_option("--target-rmse", a->target_rmse, "the equal-error level the charts use")->capture_default_str();
   cmd->add_flag("--allow-missing", a->allow_missing, "merge even if some points are in no folder (listed in results.json)");
   on_run(*cmd, exit_code, [a] { return run_merge(*a); });
@@ -239,7 +239,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
               kExitCodesHelp);
   cmd->add_option("--preset", a->preset, "grid: " + presets + " (default: default)");
   cmd->add_flag("--quick", a->quick, "the small grid (--preset quick): under a minute, for CI and smoke tests");
-  cmd->add_option("-o,--out", a->out, "output directory (required)");
+  add_output_dir_flag(*cmd, a->out, "output directory (required)");
   cmd->add_option("--shard", a->shard, "run only shard K of N (K/N, 1 <= K <= N): the tessellation levels (each with all its modes) "
                                        "whose index is K-1 mod N; join the folders with `bench merge`");
   cmd->add_option("--chart", a->chart, "also write the error-vs-time chart here (.svg or .png) and FILE_triangles.EXT");

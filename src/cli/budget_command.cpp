@@ -199,7 +199,7 @@ void add_budget_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--json", a->json, "write every measured point, the choices and the machine as JSON");
   cmd->add_option("--chart", a->chart, "error against triangles (.svg or .png), and F_time.svg against time");
   cmd->add_option("--write-mesh", a->write_mesh, "write the recommended mesh (with normals) as OBJ");
-  cmd->add_option("--out", a->out, "folder for budget.json, summary.txt, the charts and recommended.obj");
+  add_output_dir_flag(*cmd, a->out, "folder for budget.json, summary.txt, the charts and recommended.obj");
   add_threads_flag(*cmd, a->threads);
   add_limit_flags(*cmd, a->limits, LimitSet::renders);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress on stderr");

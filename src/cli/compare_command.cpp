@@ -228,7 +228,7 @@ void add_compare_command(CLI::App& app, int& exit_code) {
                   "ambient, + diffuse, + specular. Scene flags as for `shadelab render` (default size 240x180).\n"
                   "Output: .svg (PNG panels embedded as base64, captions as SVG text) or .png (bitmap-font captions).\n");
   cmd->add_option("model", a->models, "OBJ file(s), one row each");
-  cmd->add_option("-o,--output", a->output, "contact sheet: .svg or .png")->required();
+  add_output_flag(*cmd, a->output, "contact sheet: .svg or .png");
   add_modes_flag(*cmd, a->modes);
   add_levels_flag(*cmd, a->levels, "with --shape: tessellation levels, one row each (default 16)");
   cmd->add_flag("--terms-sequence", a->terms_sequence, "rows of the build-up: mask, ambient, + diffuse, + specular");

@@ -137,6 +137,14 @@ void apply_param_flags(const std::vector<std::string>& flags, const std::string&
   }
 }
 
+void add_output_flag(CLI::App& cmd, std::string& path, const std::string& help) {
+  cmd.add_option("-o,--output", path, help)->required();
+}
+
+CLI::Option* add_output_dir_flag(CLI::App& cmd, std::string& dir, const std::string& help) {
+  return cmd.add_option("-o,--out", dir, help);
+}
+
 void check_output_file(const std::string& path, const std::string& flag, const std::vector<std::string>& allowed,
                        const std::string& kind) {
   if (path.empty()) return;

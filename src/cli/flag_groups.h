@@ -14,6 +14,7 @@
 
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace shadelab::cli {
@@ -48,6 +49,11 @@ void add_param_flag(CLI::App& cmd, std::vector<std::string>& params);
 // model's declared parameters and ranges (UsageError, "did you mean").
 void apply_param_flags(const std::vector<std::string>& flags, const std::string& lighting,
                        std::vector<MaterialParam>& params);
+
+// -o,--output FILE, required: a command's one output file (its types in `help`).
+void add_output_flag(CLI::App& cmd, std::string& path, const std::string& help);
+// -o,--out DIR: the folder a command writes its files into.
+CLI::Option* add_output_dir_flag(CLI::App& cmd, std::string& dir, const std::string& help);
 
 // An output file named by `flag`: its extension (any case) among `allowed`
 // ("unsupported KIND type" otherwise), its folder existing and writable, not

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli_common.h"
+#include "cli/flag_groups.h"
 #include "shadelab/error.h"
 #include "shadelab/generators.h"
 #include "shadelab/lod.h"
@@ -73,7 +74,7 @@ void write(const std::string& shape, const GenOptions& o, const Mesh& mesh, cons
 
 CLI::App* add_shape(CLI::App& gen, const std::string& name, const std::string& description, GenOptions& o) {
   CLI::App* sub = gen.add_subcommand(name, description);
-  sub->add_option("-o,--output", o.output, "Output OBJ file (replaced atomically)")->required();
+  add_output_flag(*sub, o.output, "Output OBJ file (replaced atomically)");
   sub->add_option("--center", o.center, "Center X,Y,Z")->capture_default_str();
   sub->add_flag("--no-normals", o.no_normals,
                 "Omit the vn lines, so the loader computes smooth (area-weighted) normals instead");
@@ -156,7 +157,7 @@ void add_gen_command(CLI::App& app, int& exit_code) {
   // gen lod: one level of detail of an OBJ model (src/gen/lod.cpp).
   CLI::App* lod = gen->add_subcommand("lod", "One level of detail of an OBJ model, simplified with meshoptimizer");
   lod->add_option("model", o->model, "OBJ model to simplify")->required();
-  lod->add_option("-o,--output", o->output, "Output OBJ file (replaced atomically)")->required();
+  add_output_flag(*lod, o->output, "Output OBJ file (replaced atomically)");
   auto* tri = lod->add_option("--triangles", o->triangles, "At most this many triangles");
   auto* ratio = lod->add_option("--ratio", o->ratio, "At most this fraction of the model's triangles, in (0, 1)");
   tri->excludes(ratio);

@@ -134,7 +134,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
                               "        spot:X,Y,Z:AX,AY,AZ:R,G,B:CUTOFF_DEG[:EXPONENT]\n"
                               "        area:CX,CY,CZ:UX,UY,UZ:VX,VY,VZ:R,G,B[:NU,NV]\n");
   cmd->add_option("model", args->model, "OBJ file (default: built-in UV sphere scene)");
-  cmd->add_option("-o,--output", args->output, "output image: .png, .pfm or .hdr")->required();
+  add_output_flag(*cmd, args->output, "output image: .png, .pfm or .hdr");
   add_mode_flag(*cmd, args->mode);
   add_scene_flags(*cmd, args->scene, {"WxH (default 800x600)", "render an exact analytic surface instead of a mesh"});
   add_threads_flag(*cmd, args->threads);

@@ -73,7 +73,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
                   "Studies: highlight-motion, triangulation, mach-bands, normal-length, grazing, perspective, or all.\n");
   cmd->add_option("name", a->name, "the study to run (see --list), or 'all'");
   cmd->add_flag("--list", a->list, "list the studies and exit");
-  cmd->add_option("--out", a->out, "output directory (created if missing)")->capture_default_str();
+  add_output_dir_flag(*cmd, a->out, "output directory (created if missing)")->capture_default_str();
   add_threads_flag(*cmd, a->threads);
   on_run(*cmd, exit_code, [a] { return run(*a); });
 }

@@ -3,17 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <chrono>
-#include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include <CLI/CLI.hpp>
-#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
@@ -24,7 +19,6 @@
 #include "pipeline/build_info.h"
 #include "shadelab/analytic.h"
 #include "shadelab/error.h"
-#include "shadelab/illumination.h"
 #include "shadelab/image_io.h"
 #include "shadelab/render.h"
 #include "shadelab/scene_file.h"

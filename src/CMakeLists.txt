@@ -57,6 +57,8 @@ add_library(shadelab_core
   pipeline/vertex_stage.cpp
   pipeline/clipper.cpp
   pipeline/triangle_setup.cpp
+  pipeline/binner.cpp
+  pipeline/shading_mode.cpp
   pipeline/rasterizer.cpp
   pipeline/resolve.cpp
   pipeline/renderer.cpp
@@ -67,6 +69,7 @@ add_library(shadelab_core
   io/texture_file.cpp
   io/image_io.cpp
   io/scene_file.cpp
+  gen/checker_obj.cpp
   gen/generators.cpp
   gen/lod.cpp
   compare/diff.cpp
@@ -103,6 +106,8 @@ add_library(shadelab_serve STATIC
   serve/render_request.cpp
   serve/api.cpp
   serve/http_server.cpp
+  serve/png_fast.cpp
+  serve/multipart_form.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 )
 target_include_directories(shadelab_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -157,17 +157,30 @@ TEST_P(QuadStackWork, SkipsHiddenQuadsFrontToBack) {
 INSTANTIATE_TEST_SUITE_P(Sizes, QuadStackWork, ::testing::Values(200, 1280));
 
 // Copies of a triangle facing the camera have one constant depth: after the
-// first, LESS rejects them all, and the blocks they cover entirely are
-// skipped (the blocks along the edges are still tested).
-TEST(HierarchicalDepth, SkipsCoincidentCopiesInsideTheirBlocks) {
-  RenderSettings rs = settings(Shading::gouraud, 1, 128);
-  Renderer one(rs), many(rs);
-  one.render(coincident(1, false));
-  const std::uint64_t covered = one.stats().fragments_tested;
-  many.render(coincident(500, false));
-  EXPECT_EQ(many.stats().fragments, covered);
-  EXPECT_LT(many.stats().fragments_tested, 500 * covered * 7 / 10)
-      << "the copies should be tested only in the blocks along the triangle's edges";
+// first, LESS rejects them all, and none is tested again: identical copies
+// (an OBJ's repeated `f 1 2 3`) are known to cover what the first covered at
+// its depths; copies whose vertices are listed in another order (so their
+// records differ) are rejected block by block, inside their blocks on the
+// depth bound and along their edges on the covered-centers mask. (Tiles of
+// 64 and 128 pixels: every piece of this triangle is rasterized block by
+// block there; smaller ones are not.)
+TEST(HierarchicalDepth, TestsCoincidentCopiesOnce) {
+  for (bool rotated : {false, true})
+    for (int tile : {64, 128})
+      for (int threads : {1, 2}) {
+        RenderSettings rs = settings(Shading::gouraud, threads, tile);
+        Renderer one(rs), many(rs);
+        one.render(coincident(1, false));
+        const std::uint64_t covered = one.stats().fragments_tested;
+        Scene copies = coincident(500, false);
+        if (rotated)
+          for (std::size_t i = 1; i < copies.mesh.triangles.size(); i += 2) copies.mesh.triangles[i] = {1, 2, 0};
+        many.render(copies);
+        EXPECT_EQ(many.stats().fragments, covered);
+        EXPECT_EQ(many.stats().fragments_tested, covered)
+            << (rotated ? "rotated" : "identical") << " copies, tile " << tile << ", " << threads
+            << " threads: only the first copy should be tested";
+      }
 }
 
 TEST(WorkBudget, RendererStopsOverMaxFragments) {
@@ -228,12 +241,14 @@ TEST(HierarchicalDepth, TileLoopMatchesThePerPixelPathForWidePieces) {
   const int W = 1500, H = 1000;
   VertexBuffers vb;
   const Viewport vp(W, H);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, Shading::mask, nullptr, nullptr, nullptr};
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
   run_vertex_stage(vin, vb);
   TileGrid grid{std::max(W, H), 1, 1};
-  SetupInput sin{&mesh, &vb, vp, grid, false, Shading::mask, nullptr, nullptr, nullptr, nullptr};
+  SetupInput sin{&mesh, &vb, vp, false, &shading_mode(Shading::mask), nullptr, nullptr, nullptr, nullptr};
   std::vector<SetupChunk> chunks(1);
   setup_chunk(sin, 0, static_cast<std::uint32_t>(mesh.triangles.size()), chunks[0]);
+  std::vector<TileBins> bins(1);
+  bin_chunk(chunks[0], grid, bins[0]);
   int wide = 0;
   for (const TriSetup& t : chunks[0].tris) wide += t.wide;
   ASSERT_GT(wide, 10) << "the test needs pieces beyond 32 bits";
@@ -244,7 +259,7 @@ TEST(HierarchicalDepth, TileLoopMatchesThePerPixelPathForWidePieces) {
       b.reset(0, 0, W, H, std::max(W, H));
       b.hierarchical = hierarchical;
       for (std::uint32_t i = 0; i < chunks[0].tris.size(); ++i) rasterize(chunks[0].tris[i], a, piece_id(0, i), persp);
-      rasterize_tile(chunks, 1, 0, b, persp);
+      rasterize_tile(chunks, bins, 1, 0, b, persp);
       const std::size_t n = static_cast<std::size_t>(W) * H;
       EXPECT_EQ(a.fragments, b.fragments);
       EXPECT_EQ(0, std::memcmp(a.depth.data(), b.depth.data(), n * sizeof(float))) << "depth";

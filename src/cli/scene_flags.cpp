@@ -49,7 +49,8 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& f, const SceneFlagHelp& help) {
   cmd.add_option("--two-sided", f.two_sided, "auto (default) | on (OpenGL's two-sided lighting: back faces lit with -n) | off");
   cmd.add_option("--mtl", f.mtl, "policy (default: MTL values shown as viewers show them) | raw (Ka, Kd, Ks, Ns literally; docs/scene-format.md)");
   cmd.add_option("--crease-angle", f.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
-  cmd.add_flag("--no-textures", f.no_textures, "ignore the MTL's texture maps (map_Kd, map_Ks, map_d): untextured materials");
+  cmd.add_flag("--no-textures", f.no_textures,
+               "ignore MTL texture maps (map_Kd, map_Ks, map_d): the files are not read, materials use their colors");
   cmd.add_option("--interpolation", f.interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd.add_flag("--no-renormalize", f.no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
 }
@@ -83,6 +84,7 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
     s.lighting = f.lighting;
   }
   if (f.cull) s.cull_back_faces = true;
+  if (f.no_textures) s.textures = false;
   if (!f.terms.empty()) s.terms = parse_terms(f.terms);
   if (!f.two_sided.empty()) s.two_sided = named_value<TwoSided>(f.two_sided, "--two-sided", parse_two_sided, {"on", "off", "auto"});
   if (!f.mtl.empty()) s.mtl = named_value<MtlMapping>(f.mtl, "--mtl", parse_mtl_mapping, {"policy", "raw"});
@@ -94,7 +96,6 @@ void apply_scene_flags(const SceneFlags& f, SceneSpec& s) {
 }
 
 void apply_setting_flags(const SceneFlags& f, RenderSettings& s) {
-  if (f.no_textures) s.textures = false;
   if (f.no_renormalize) s.renormalize = false;
   if (f.interpolation == "affine") s.perspective_correct = false;
   else if (!f.interpolation.empty() && f.interpolation != "perspective")

@@ -45,8 +45,7 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& flags, const SceneFlagHelp& help
 // a scene file or the defaults fill them). Throws UsageError naming the flag.
 void apply_scene_flags(const SceneFlags& flags, SceneSpec& spec);
 
-// Sets the RenderSettings the flags name (--no-textures, --interpolation,
-// --no-renormalize). Throws UsageError naming the flag.
+// Sets the RenderSettings the flags name (--interpolation, --no-renormalize). Throws UsageError naming the flag.
 void apply_setting_flags(const SceneFlags& flags, RenderSettings& settings);
 
 }  // namespace shadelab::cli

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -62,22 +63,42 @@ std::vector<unsigned char> read_file(const std::string& path, std::uint64_t max_
 
 }  // namespace
 
-Texture load_texture_file(const std::string& path, const Limits& limits) {
+std::uint64_t texture_bytes(int width, int height) {
+  return static_cast<std::uint64_t>(std::max(width, 0)) * static_cast<std::uint64_t>(std::max(height, 0)) *
+         kBytesPerTexel;
+}
+
+Texture load_texture_file(const std::string& path, const Limits& limits, std::uint64_t bytes_in_use) {
   const std::vector<unsigned char> data = read_file(path, limits.max_file_bytes);
   if (data.size() > static_cast<std::size_t>(INT32_MAX)) throw InputError(path, 0, "texture file is too large");
   const int n = static_cast<int>(data.size());
+  const auto too_large = [&](std::uint64_t w, std::uint64_t h) {
+    return InputError(path, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) + ", over the limit of " +
+                                   std::to_string(limits.max_image_side) + " per side (raise it with --max-size)");
+  };
+  // A PNG's size is read from its header first: stb_image refuses sides
+  // above STBI_MAX_DIMENSIONS as an "unknown image type", which would hide
+  // what is wrong.
+  if (const std::uint64_t side = static_cast<std::uint64_t>(limits.max_image_side);
+      data.size() >= 24 && std::memcmp(data.data(), "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(data.data() + 12, "IHDR", 4) == 0) {
+    const auto be32 = [&](std::size_t at) {
+      return std::uint64_t{data[at]} << 24 | std::uint64_t{data[at + 1]} << 16 | std::uint64_t{data[at + 2]} << 8 | data[at + 3];
+    };
+    if (be32(16) > side || be32(20) > side) throw too_large(be32(16), be32(20));
+  }
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data.data(), n, &w, &h, &channels))
     throw InputError(path, 0, std::string("not a PNG or JPEG texture (") + stbi_failure_reason() + ")");
   if (w < 1 || h < 1 || w > limits.max_image_side || h > limits.max_image_side)
-    throw InputError(path, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  ", over the limit of " + std::to_string(limits.max_image_side) +
-                                  " per side (raise it with --max-size)");
-  const std::uint64_t bytes = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * kBytesPerTexel;
-  if (bytes > limits.max_memory_bytes)
+    throw too_large(static_cast<std::uint64_t>(std::max(w, 0)), static_cast<std::uint64_t>(std::max(h, 0)));
+  const std::uint64_t bytes = texture_bytes(w, h);
+  if (bytes > limits.max_memory_bytes || bytes_in_use > limits.max_memory_bytes - bytes) {
+    const std::string others =
+        bytes_in_use > 0 ? ", with the model's other textures (" + std::to_string(bytes_in_use >> 20) + " MiB)" : "";
     throw InputError(path, 0, "texture " + std::to_string(w) + "x" + std::to_string(h) + " needs about " +
-                                  std::to_string(bytes >> 20) + " MiB, over the limit of " +
+                                  std::to_string(bytes >> 20) + " MiB" + others + ", over the limit of " +
                                   std::to_string(limits.max_memory_bytes >> 20) + " MiB (raise it with --max-memory-mb)");
+  }
   int dw = 0, dh = 0, dc = 0;
   std::unique_ptr<unsigned char, void (*)(void*)> pixels(stbi_load_from_memory(data.data(), n, &dw, &dh, &dc, 4),
                                                           stbi_image_free);

@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "shadelab/cpu_dispatch.h"
 
@@ -31,6 +36,11 @@ void TileBuffers::reset(int tile_x0, int tile_y0, int width, int height, int cap
   blocks_x = (w + kDepthBlock - 1) / kDepthBlock;
   const std::size_t blocks = static_cast<std::size_t>(blocks_x) * static_cast<std::size_t>((h + kDepthBlock - 1) / kDepthBlock);
   zmax.assign(blocks, 1.0f);  // the cleared depth
+  zmin.assign(blocks, 1.0f);
+  unblocked = false;
+  has_last_blocked = false;
+  cover.assign(blocks, 0);
+  zcover.assign(blocks, 1.0f);
 }
 
 namespace {
@@ -126,14 +136,28 @@ struct LaneDepthTest {
     store_lanes(w2 + i, pass ? (Persp ? f2 * q2 : f2) : load_lanes<F>(w2 + i));
     passes -= (U)pass;
   }
+  // A lane group where every lane is covered and provably passes: the new
+  // values are stored without reading the old ones.
+  [[gnu::always_inline]] void store_all(std::size_t i, const F& z, const F& f0, const F& f1, const F& f2, U& passes,
+                                        U& tested) const {
+    store_lanes(depth + i, z);
+    store_lanes(vis + i, id);
+    store_lanes(w0 + i, Persp ? f0 * q0 : f0);
+    store_lanes(w1 + i, Persp ? f1 * q1 : f1);
+    store_lanes(w2 + i, Persp ? f2 * q2 : f2);
+    passes += 1u;
+    tested += 1u;
+  }
 };
 
 
 // Adds each lane's count of depth-test passes to `lane_passes` and of
 // covered centers tested to `lane_tested` (summed by the caller every few
 // thousand pieces, not per piece).
-// SkipHidden: see LaneDepthTest.
-template <int L, bool Persp, bool SkipHidden = false>
+// SkipHidden: see LaneDepthTest. AllPass: every center of the span is
+// covered and passes (raster_blocked proved it), and the span's width is a
+// multiple of L.
+template <int L, bool Persp, bool SkipHidden = false, bool AllPass = false>
 [[gnu::always_inline]] inline void raster_narrow(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                  typename Lanes<L>::U& lane_passes,
                                                  typename Lanes<L>::U& lane_tested) {
@@ -174,8 +198,12 @@ template <int L, bool Persp, bool SkipHidden = false>
       const F f2 = __builtin_convertvector((I)(e2 - b2), F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
       const U all = e0 | e1 | e2;
-      const I covered = ((I)all >= 0) & (lane_index <= span - xs);
-      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      if constexpr (AllPass) {
+        depth_test.store_all(i, z, f0, f1, f2, passes, tested);
+      } else {
+        const I covered = ((I)all >= 0) & (lane_index <= span - xs);
+        depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      }
     }
   }
   lane_passes = passes;
@@ -283,7 +311,7 @@ std::uint64_t raster_wide(const TriSetup& t, TileBuffers& tile, std::uint32_t id
 // under 2^51), hence exact in a double, and its sign test exact. float(E)
 // from that double rounds once, as from the 64-bit integer: the same bits as
 // raster_wide below, which stays as the one-piece path and the reference.
-template <int L, bool Persp, bool SkipHidden>
+template <int L, bool Persp, bool SkipHidden, bool AllPass = false>
 [[gnu::always_inline]] inline void raster_wide_lanes(const TriSetup& t, TileBuffers& tile, std::uint32_t id,
                                                      const Span& s, typename Lanes<L>::U& lane_passes,
                                                      typename Lanes<L>::U& lane_tested) {
@@ -325,102 +353,297 @@ template <int L, bool Persp, bool SkipHidden>
       const F f1 = __builtin_convertvector(e1 - b1, F);
       const F f2 = __builtin_convertvector(e2 - b2, F);
       const F z = z0 + f1 * dz1 + f2 * dz2;
-      const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
-      depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      if constexpr (AllPass) {
+        depth_test.store_all(i, z, f0, f1, f2, passes, tested);
+      } else {
+        const I covered = __builtin_convertvector(inside, I) & (lane_index <= span - xs);
+        depth_test.template run<SkipHidden>(i, covered, z, f0, f1, f2, passes, tested);
+      }
     }
   }
   lane_passes = passes;
   lane_tested = tested;
 }
 
+// The sign bits of 8 int64 lanes, lane l at bit l.
+template <class V>
+[[gnu::always_inline]] inline std::uint64_t sign_bits(const V& v) {
+#if defined(__SSE2__)
+  __m128d part[4];
+  std::memcpy(part, &v, sizeof part);
+  return static_cast<std::uint64_t>(_mm_movemask_pd(part[0]) | _mm_movemask_pd(part[1]) << 2 |
+                                    _mm_movemask_pd(part[2]) << 4 | _mm_movemask_pd(part[3]) << 6);
+#else
+  std::uint64_t bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= static_cast<std::uint64_t>(v[l] < 0) << l;
+  return bits;
+#endif
+}
+
+// The centers of a w x h block (w, h <= 8) that a piece covers, as bits
+// y * 8 + x: the same sign test of the same exact edge values as the row
+// loops, from the biased values e at the block's first center and the
+// integer steps per pixel (all below 2^52 in magnitude, so exact in int64).
+[[gnu::always_inline]] inline std::uint64_t block_coverage(const std::int64_t e[3], const std::int64_t sx[3],
+                                                           const std::int64_t sy[3], int w, int h) {
+  typedef std::int64_t V __attribute__((vector_size(64)));
+  const V lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const std::uint64_t in_row = (1ull << w) - 1;
+  V r0 = e[0] + lane * sx[0], r1 = e[1] + lane * sx[1], r2 = e[2] + lane * sx[2];
+  std::uint64_t mask = 0;
+  for (int y = 0; y < h; ++y, r0 += sy[0], r1 += sy[1], r2 += sy[2]) {
+    const V any_negative = r0 | r1 | r2;  // sign bit set: outside some edge
+    mask |= (~sign_bits(any_negative) & in_row) << (8 * y);
+  }
+  return mask;
+}
+
+// The bits of a w x h block's centers.
+[[gnu::always_inline]] inline std::uint64_t block_cells(int w, int h) {
+  const std::uint64_t row = (1ull << w) - 1;
+  std::uint64_t mask = 0;
+  for (int y = 0; y < h; ++y) mask |= row << (8 * y);
+  return mask;
+}
+
+// The float nearest to v on the side that keeps a bound: at most / at least v.
+[[gnu::always_inline]] inline float float_below(double v) {
+  const float f = static_cast<float>(v);
+  return static_cast<double>(f) > v ? std::nextafter(f, -1.0f) : f;
+}
+[[gnu::always_inline]] inline float float_above(double v) {
+  const float f = static_cast<float>(v);
+  return static_cast<double>(f) < v ? std::nextafter(f, 2.0f) : f;
+}
+
+// Floor and ceiling of a / b for b > 0.
+[[gnu::always_inline]] inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// Narrows [lo, hi] to the blocks bx = first + j (j >= 0) where a + j * step >= 0.
+[[gnu::always_inline]] inline void keep_nonnegative(int& lo, int& hi, int first, std::int64_t a, std::int64_t step) {
+  constexpr std::int64_t kFar = 1 << 20;  // beyond any tile's blocks
+  if (step == 0) {
+    if (a < 0) hi = lo - 1;
+  } else if (step > 0) {
+    const std::int64_t j = -floor_div(a, step);  // ceil(-a / step)
+    lo = std::max<std::int64_t>(lo, first + std::clamp<std::int64_t>(j, -kFar, kFar));
+  } else {
+    const std::int64_t j = floor_div(a, -step);
+    hi = std::min<std::int64_t>(hi, first + std::clamp<std::int64_t>(j, -kFar, kFar));
+  }
+}
+
 // A large piece, one kDepthBlock-square block of the tile at a time.
 // Per block, from the exact edge values at its four corner centers (edge
 // functions are affine, the block's centers a rectangle, so the extremes are
-// at the corners): a block outside one edge is skipped; a block where the
+// at the corners; the corners are stepped from block to block in exact
+// 64-bit integers): a block outside one edge is skipped; a block where the
 // piece's depth is provably >= the block's bound (zmax) is skipped, since no
-// center can pass LESS there; the rest is rasterized exactly as row by row
-// (same integers, same float operations, so the same image). A block the
-// piece covers entirely holds only depths <= the piece's, and its bound is
-// tightened to the exact maximum.
+// center can pass LESS there; a block the piece covers only in part is
+// skipped when the centers it covers all hold depths <= zcover <= the
+// piece's (TileBuffers::cover); the rest is rasterized exactly as row by row
+// (same integers, same float operations, so the same image). Per row of
+// blocks, the blocks that can touch the piece and those wholly inside it
+// are found first, from each edge's value along the row (treating every
+// block as a full 8x8 one: a block cut by the tile's edge is a part of
+// one), so the blocks outside are not visited and a constant-depth piece
+// skips its hidden inner blocks by their bound alone. A block the
+// piece covers entirely, with a depth provably below every depth the block
+// holds (zmin), is stored without the depth test (every center passes). A
+// block the piece covers entirely holds only depths <= the piece's, and its
+// bound is tightened to the exact maximum.
 //
-// The depth bound: a center's depth is computed in float as
+// The depth bounds: a center's depth is computed in float as
 // z0 + f1 dz1 + f2 dz2 (f_k = float(E_k), four roundings), within
 // 4 * 2^-24 * (|z0| + |f1 dz1| + |f2 dz2|) of the exact plane. The plane's
-// minimum over the block (at a corner, in double) less 2^-21 times the
-// largest such magnitude is a lower bound of every computed depth. A plane
-// of constant depth (dz1 = dz2 = 0) computes z0 exactly.
+// minimum (maximum) over the block (at a corner, in double) less (plus)
+// 2^-21 times the largest such magnitude bounds every computed depth from
+// below (above). A plane of constant depth (dz1 = dz2 = 0) computes z0
+// exactly.
 template <int L, bool Persp, bool Wide>
 [[gnu::always_inline]] inline void raster_blocked(const TriSetup& t, TileBuffers& tile, std::uint32_t id, const Span& s,
                                                   typename Lanes<L>::U& lane_passes,
                                                   typename Lanes<L>::U& lane_tested) {
-  std::uint32_t sx[3], sy[3], box[3], unbias[3];
+  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
+  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
+  const int gx = tile.x0 + bx_first * kDepthBlock, gy = tile.y0 + by_first * kDepthBlock;  // first block's first center
+  std::int64_t sx[3], sy[3], row_e[3], unbias[3];
   for (int k = 0; k < 3; ++k) {
     const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
-    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
-    box[k] = Wide ? 0u : edge_at_box(t, k);
-    unbias[k] = ((t.top_left >> k) & 1u) ? 0u : 1u;
+    sx[k] = std::int64_t{t.Y[k1] - t.Y[k2]} * kSubpixel;  // dE/dx per pixel
+    sy[k] = std::int64_t{t.X[k2] - t.X[k1]} * kSubpixel;  // dE/dy per pixel
+    unbias[k] = ((t.top_left >> k) & 1u) ? 0 : 1;
+    row_e[k] = edge_value(t, k, std::int64_t{gx} * kSubpixel + kHalfPixel, std::int64_t{gy} * kSubpixel + kHalfPixel) -
+               unbias[k];  // biased: negative = outside, as the row loops test it
   }
+  const std::int64_t bsx[3] = {sx[0] * kDepthBlock, sx[1] * kDepthBlock, sx[2] * kDepthBlock};
+  const std::int64_t bsy[3] = {sy[0] * kDepthBlock, sy[1] * kDepthBlock, sy[2] * kDepthBlock};
   const bool flat_depth = t.dz1 == 0.0f && t.dz2 == 0.0f;
   const double z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
   const int tx1 = tile.x0 + tile.w - 1, ty1 = tile.y0 + tile.h - 1;
-  const int bx_first = (s.px0 - tile.x0) / kDepthBlock, bx_last = (s.px1 - tile.x0) / kDepthBlock;
-  const int by_first = (s.py0 - tile.y0) / kDepthBlock, by_last = (s.py1 - tile.y0) / kDepthBlock;
-  for (int by = by_first; by <= by_last; ++by) {
+  constexpr int kLast = kDepthBlock - 1;
+  std::int64_t lo_off[3], hi_off[3];  // the smallest and largest corner value of a full block, less its first center's
+  for (int k = 0; k < 3; ++k) {
+    lo_off[k] = std::min<std::int64_t>(0, kLast * sx[k]) + std::min<std::int64_t>(0, kLast * sy[k]);
+    hi_off[k] = std::max<std::int64_t>(0, kLast * sx[k]) + std::max<std::int64_t>(0, kLast * sy[k]);
+  }
+  // For the inner blocks: the plane's smallest corner value of a full block
+  // less its value at the first center, less the rounding bound of the
+  // largest magnitude over all the blocks' centers (at the corners of their
+  // rectangle: each |f_k dz_k| is convex).
+  double zoff = 0.0;
+  if (!flat_depth) {
+    const double dzdx = double(sx[1]) * dz1 + double(sx[2]) * dz2, dzdy = double(sy[1]) * dz1 + double(sy[2]) * dz2;
+    zoff = std::min(0.0, kLast * dzdx) + std::min(0.0, kLast * dzdy);
+    const int rx[2] = {gx, std::min(tile.x0 + bx_last * kDepthBlock + kLast, tx1)};
+    const int ry[2] = {gy, std::min(tile.y0 + by_last * kDepthBlock + kLast, ty1)};
+    double mag = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const std::int64_t px = std::int64_t{rx[c & 1]} * kSubpixel + kHalfPixel, py = std::int64_t{ry[c >> 1]} * kSubpixel + kHalfPixel;
+      const double f1 = double(edge_value(t, 1, px, py)), f2 = double(edge_value(t, 2, px, py));
+      mag = std::max(mag, std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2));
+    }
+    zoff -= mag * 0x1p-21;
+  }
+  for (int by = by_first; by <= by_last; ++by, row_e[0] += bsy[0], row_e[1] += bsy[1], row_e[2] += bsy[2]) {
     const int cy0 = tile.y0 + by * kDepthBlock, cy1 = std::min(cy0 + kDepthBlock - 1, ty1);
-    for (int bx = bx_first; bx <= bx_last; ++bx) {
-      const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
-      const int cxs[2] = {cx0, cx1}, cys[2] = {cy0, cy1};
-      bool outside = false, inside = true;
-      double zlo = 0.0, mag = 0.0;
-      std::int64_t e[3][4];  // biased edge values (negative = outside), as the row loops compute them
-      for (int k = 0; k < 3; ++k) {
-        int negative = 0;
-        for (int c = 0; c < 4; ++c) {
-          if constexpr (Wide) {
-            e[k][c] = edge_value(t, k, std::int64_t{cxs[c & 1]} * kSubpixel + kHalfPixel,
-                                 std::int64_t{cys[c >> 1]} * kSubpixel + kHalfPixel) - std::int64_t{unbias[k]};
-          } else {
-            const std::uint32_t dx = static_cast<std::uint32_t>(cxs[c & 1] - t.x0), dy = static_cast<std::uint32_t>(cys[c >> 1] - t.y0);
-            e[k][c] = static_cast<std::int32_t>(box[k] + dx * sx[k] + dy * sy[k]);  // exact: the piece is narrow
+    const int hy = cy1 - cy0;
+    int touch0 = bx_first, touch1 = bx_last, in0 = bx_first, in1 = bx_last;
+    for (int k = 0; k < 3; ++k) {
+      keep_nonnegative(touch0, touch1, bx_first, row_e[k] + hi_off[k], bsx[k]);
+      keep_nonnegative(in0, in1, bx_first, row_e[k] + lo_off[k], bsx[k]);
+    }
+    if (touch0 > touch1) continue;
+    const double u1 = double(unbias[1]), u2 = double(unbias[2]);
+    const float* zmax_row = tile.zmax.data() + static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+    const float* zmin_row = tile.zmin.data() + static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+    const std::int64_t skip = touch0 - bx_first;
+    std::int64_t blk[3] = {row_e[0] + skip * bsx[0], row_e[1] + skip * bsx[1], row_e[2] + skip * bsx[2]};
+    for (int bx = touch0; bx <= touch1; ++bx, blk[0] += bsx[0], blk[1] += bsx[1], blk[2] += bsx[2]) {
+      // Wholly inside: skipped on a lower bound of its depth from the plane at
+      // its first center (the general test below bounds it per corner).
+      if (bx >= in0 && bx <= in1) {
+        const double zl = flat_depth ? z0 : z0 + (double(blk[1]) + u1) * dz1 + (double(blk[2]) + u2) * dz2 + zoff;
+        if (zl >= double(zmax_row[bx])) continue;
+        // A run of full inner blocks a constant-depth piece passes everywhere
+        // (z0 below each one's zmin): stored in one all-pass span.
+        if (flat_depth && !tile.unblocked && hy == kLast) {
+          int run_end = bx;  // last block of the run
+          while (run_end + 1 <= in1 && tile.x0 + (run_end + 1) * kDepthBlock + kLast <= tx1 &&
+                 z0 < double(zmin_row[run_end + 1]))
+            ++run_end;
+          if (z0 < double(zmin_row[bx]) && tile.x0 + bx * kDepthBlock + kLast <= tx1) {
+            const Span run{tile.x0 + bx * kDepthBlock, cy0, tile.x0 + run_end * kDepthBlock + kLast, cy1};
+            if constexpr (Wide)
+              raster_wide_lanes<L, Persp, true, true>(t, tile, id, run, lane_passes, lane_tested);
+            else
+              raster_narrow<L, Persp, true, true>(t, tile, id, run, lane_passes, lane_tested);
+            const std::size_t row_b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x);
+            for (int r = bx; r <= run_end; ++r) {  // every center of these blocks now holds exactly z0
+              tile.zmax[row_b + r] = tile.zmin[row_b + r] = tile.zcover[row_b + r] = t.z0;
+              tile.cover[row_b + r] = ~0ull;
+            }
+            const std::int64_t n = run_end - bx;  // the loop's own step adds the last one
+            blk[0] += n * bsx[0], blk[1] += n * bsx[1], blk[2] += n * bsx[2];
+            bx = run_end;
+            continue;
           }
-          negative += e[k][c] < 0;
         }
+      }
+      const int cx0 = tile.x0 + bx * kDepthBlock, cx1 = std::min(cx0 + kDepthBlock - 1, tx1);
+      const int wx = cx1 - cx0;
+      bool outside = false, inside = true;
+      std::int64_t e[3][4];  // biased edge values at the corner centers
+      for (int k = 0; k < 3; ++k) {
+        e[k][0] = blk[k];
+        e[k][1] = blk[k] + wx * sx[k];
+        e[k][2] = blk[k] + hy * sy[k];
+        e[k][3] = e[k][1] + hy * sy[k];
+        const int negative = (e[k][0] < 0) + (e[k][1] < 0) + (e[k][2] < 0) + (e[k][3] < 0);
         outside |= negative == 4;
         inside &= negative == 0;
       }
       if (outside) continue;
       const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(tile.blocks_x) + static_cast<std::size_t>(bx);
-      for (int c = 0; c < 4; ++c) {
-        const double f1 = double(e[1][c]) + unbias[1], f2 = double(e[2][c]) + unbias[2];
-        const double z = z0 + f1 * dz1 + f2 * dz2;
-        const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
-        zlo = c == 0 ? z : std::min(zlo, z);
-        mag = std::max(mag, m);
+      double zlo = z0, zhi = z0;
+      if (!flat_depth) {
+        double mag = 0.0;
+        for (int c = 0; c < 4; ++c) {
+          const double f1 = double(e[1][c] + unbias[1]), f2 = double(e[2][c] + unbias[2]);
+          const double z = z0 + f1 * dz1 + f2 * dz2;
+          const double m = std::abs(z0) + std::abs(f1 * dz1) + std::abs(f2 * dz2);
+          zlo = c == 0 ? z : std::min(zlo, z);
+          zhi = c == 0 ? z : std::max(zhi, z);
+          mag = std::max(mag, m);
+        }
+        zlo -= mag * 0x1p-21;
+        zhi += mag * 0x1p-21;
       }
-      if (!flat_depth) zlo -= mag * 0x1p-21;
       if (zlo >= double(tile.zmax[b])) continue;
       const Span block{std::max(s.px0, cx0), std::max(s.py0, cy0), std::min(s.px1, cx1), std::min(s.py1, cy1)};
-      if constexpr (Wide)
-        raster_wide_lanes<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
-      else
-        raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      const bool whole = block.px0 == cx0 && block.px1 == cx1 && block.py0 == cy0 && block.py1 == cy1;
+      const std::uint64_t cells = block_cells(wx + 1, hy + 1);
+      std::uint64_t covered = cells;  // the centers the piece covers, within its box
+      if (!inside || !whole) {
+        const std::uint64_t in_span = block_cells(block.px1 - cx0 + 1, block.py1 - cy0 + 1) &
+                                      ~block_cells(block.px0 - cx0, block.py1 - cy0 + 1) &
+                                      ~block_cells(wx + 1, block.py0 - cy0);
+        covered = block_coverage(blk, sx, sy, wx + 1, hy + 1) & in_span;
+        if (covered == 0) continue;
+        // Only centers that already hold a depth <= zcover <= the piece's: none can pass.
+        if ((covered & ~tile.cover[b]) == 0 && zlo >= double(tile.zcover[b])) continue;
+      }
+      const bool all_pass = inside && whole && wx + 1 == kDepthBlock && !tile.unblocked && zhi < double(tile.zmin[b]);
+      if constexpr (Wide) {
+        if (all_pass)
+          raster_wide_lanes<L, Persp, true, true>(t, tile, id, block, lane_passes, lane_tested);
+        else
+          raster_wide_lanes<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      } else {
+        if (all_pass)
+          raster_narrow<L, Persp, true, true>(t, tile, id, block, lane_passes, lane_tested);
+        else
+          raster_narrow<L, Persp, true>(t, tile, id, block, lane_passes, lane_tested);
+      }
+      tile.zmin[b] = std::min(tile.zmin[b], float_below(zlo));
       // Tighten the bound where it can drop: the piece covered the whole
       // block (every center now holds its depth or a nearer one), or the
       // block still had its cleared bound (pieces that each cover part of
       // it, e.g. the two triangles of a quad, may have covered it together).
-      if (inside || tile.zmax[b] == 1.0f) {
+      // A block drawn everywhere (every depth below the cleared 1) is
+      // covered at depths <= its bound.
+      if (all_pass && flat_depth) {
+        tile.zmax[b] = t.z0;  // every center now holds exactly z0
+      } else if (inside || tile.zmax[b] == 1.0f) {
         float zm = 0.0f;
         const float* depth = tile.depth.data();
         for (int y = cy0; y <= cy1; ++y) {
           const float* row = depth + static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
                              static_cast<std::size_t>(cx0 - tile.x0);
-          for (int x = 0; x <= cx1 - cx0; ++x) zm = std::max(zm, row[x]);
+          for (int x = 0; x <= wx; ++x) zm = std::max(zm, row[x]);
         }
         tile.zmax[b] = zm;
       }
+      if (tile.zmax[b] < 1.0f) {
+        tile.cover[b] = cells;
+        tile.zcover[b] = tile.zmax[b];
+      } else {
+        // The centers the piece covered now hold depths <= the piece's maximum.
+        tile.zcover[b] = tile.cover[b] ? std::max(tile.zcover[b], float_above(zhi)) : float_above(zhi);
+        tile.cover[b] |= covered;
+      }
     }
   }
+}
+
+// True if b covers the same centers as a with the same computed depths:
+// positions, box and depth plane bit for bit (the first 44 bytes of the
+// record) and the same fill rule.
+[[gnu::always_inline]] inline bool same_coverage_and_depth(const TriSetup& a, const TriSetup& b) {
+  static_assert(offsetof(TriSetup, dz2) + sizeof(float) == 44 && offsetof(TriSetup, X) == 0);
+  return a.top_left == b.top_left && std::memcmp(&a, &b, 44) == 0;
 }
 
 [[gnu::always_inline]] inline bool clip_span(const TriSetup& t, const TileBuffers& tile, Span& s) {
@@ -432,10 +655,11 @@ template <int L, bool Persp, bool Wide>
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
 template <int L, bool Persp>
-[[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count,
-                                                    int tile_index, TileBuffers& tile) {
+[[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins,
+                                                    std::uint32_t chunk_count, int tile_index, TileBuffers& tile) {
   std::uint64_t fragments = 0;
   const std::size_t ti = static_cast<std::size_t>(tile_index);
+  bool unblocked = tile.unblocked;  // kept in a register; stored for raster_blocked and at the end
   for (std::uint32_t c = 0; c < chunk_count; ++c) {
     // Per-lane pass and test counts of the lane paths, summed every kFlushPieces
     // pieces: a piece adds at most rows x groups <= 1024 x 256 = 2^18 to a
@@ -444,9 +668,10 @@ template <int L, bool Persp>
     constexpr std::uint32_t kFlushPieces = 4096;
     std::uint32_t since_flush = 0;
     const SetupChunk& ch = chunks[c];
-    const std::uint32_t begin = ch.offsets[ti], end = ch.offsets[ti + 1];
+    const TileBins& bin = bins[c];
+    const std::uint32_t begin = bin.offsets[ti], end = bin.offsets[ti + 1];
     const TriSetup* tris = ch.tris.data();
-    const std::uint32_t* items = ch.items.data();
+    const std::uint32_t* items = bin.items.data();
     for (std::uint32_t k = begin; k < end; ++k) {
       // The records of one tile are scattered through the chunk's array:
       // ask for one a few pieces ahead (its first touch was the hottest
@@ -457,11 +682,19 @@ template <int L, bool Persp>
       const std::uint32_t id = piece_id(c, index);
       if (t.micro) {
         fragments += raster_micro<Persp>(t, tile, id);
+        unblocked = true;
         continue;
       }
       Span s;
       if (!clip_span(t, tile, s)) continue;
       const bool blocked = tile.hierarchical && (s.px1 - s.px0 + 1) * (s.py1 - s.py0 + 1) >= kBlockedMinPixels;
+      unblocked |= !blocked;
+      if (blocked) {
+        tile.unblocked = unblocked;
+        if (tile.has_last_blocked && same_coverage_and_depth(t, tile.last_blocked)) continue;  // cannot pass anywhere
+        tile.last_blocked = t;
+        tile.has_last_blocked = true;
+      }
       if (blocked && t.wide)
         raster_blocked<L, Persp, true>(t, tile, id, s, lane_passes, lane_tested);
       else if (blocked)
@@ -483,24 +716,25 @@ template <int L, bool Persp>
     if (tile.tested > tile.tested_limit) break;
   }
   tile.fragments += fragments;
+  tile.unblocked = unblocked;
 }
 
-using TileFn = void (*)(const std::vector<SetupChunk>&, std::uint32_t, int, TileBuffers&);
+using TileFn = void (*)(const std::vector<SetupChunk>&, const std::vector<TileBins>&, std::uint32_t, int, TileBuffers&);
 
 template <bool Persp>
-void raster_tile_baseline(const std::vector<SetupChunk>& c, std::uint32_t n, int t, TileBuffers& tile) {
-  raster_tile_body<4, Persp>(c, n, t, tile);
+void raster_tile_baseline(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t, TileBuffers& tile) {
+  raster_tile_body<4, Persp>(c, b, n, t, tile);
 }
 #if SHADELAB_ISA_DISPATCH
 template <bool Persp>
-[[SHADELAB_TARGET_AVX2]] void raster_tile_avx2(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+[[SHADELAB_TARGET_AVX2]] void raster_tile_avx2(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t,
                                                TileBuffers& tile) {
-  raster_tile_body<8, Persp>(c, n, t, tile);
+  raster_tile_body<8, Persp>(c, b, n, t, tile);
 }
 template <bool Persp>
-[[SHADELAB_TARGET_AVX512]] void raster_tile_avx512(const std::vector<SetupChunk>& c, std::uint32_t n, int t,
+[[SHADELAB_TARGET_AVX512]] void raster_tile_avx512(const std::vector<SetupChunk>& c, const std::vector<TileBins>& b, std::uint32_t n, int t,
                                                    TileBuffers& tile) {
-  raster_tile_body<8, Persp>(c, n, t, tile);
+  raster_tile_body<8, Persp>(c, b, n, t, tile);
 }
 #endif
 
@@ -512,6 +746,7 @@ TileFn pick() {
 }  // namespace
 
 void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool perspective_correct) {
+  tile.unblocked = true;
   if (t.micro) {
     tile.fragments += perspective_correct ? raster_micro<true>(t, tile, id) : raster_micro<false>(t, tile, id);
     return;
@@ -526,9 +761,9 @@ void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id, bool pers
     tile.fragments += raster_narrow_count<4, false>(t, tile, id, s);
 }
 
-void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index, TileBuffers& tile,
-                    bool perspective_correct) {
-  (perspective_correct ? pick<true>() : pick<false>())(chunks, chunk_count, tile_index, tile);
+void rasterize_tile(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins, std::uint32_t chunk_count,
+                    int tile_index, TileBuffers& tile, bool perspective_correct) {
+  (perspective_correct ? pick<true>() : pick<false>())(chunks, bins, chunk_count, tile_index, tile);
 }
 
 }  // namespace shadelab

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pipeline/binner.h"
 #include "pipeline/triangle_setup.h"
 
 namespace shadelab {
@@ -32,6 +33,25 @@ struct alignas(64) TileBuffers {
   // depth over a block is provably >= the bound cannot pass there and skips
   // the block.
   std::vector<float> zmax;
+  // A lower bound of the depths each block holds (cleared: 1), kept by the
+  // block-by-block path only: a piece whose depth over a block it covers
+  // entirely is provably below it passes at every center, and is stored
+  // without reading the old values. Valid while `unblocked` is false (no
+  // piece was drawn into the tile another way).
+  std::vector<float> zmin;
+  bool unblocked = false;
+  // Per block, the centers known to hold a depth <= zcover (bit y * 8 + x of
+  // the block; 0 = none yet). A piece that covers only such centers of a
+  // block and whose depth there is >= zcover cannot pass anywhere in it: this
+  // rejects pieces in the blocks along their own edges, where zmax stays at
+  // the cleared 1 (coincident copies of one triangle).
+  std::vector<std::uint64_t> cover;
+  std::vector<float> zcover;
+  // The last piece drawn block by block: a piece with the same positions,
+  // box, fill rule and depth plane covers the same centers with the same
+  // depths, so after it none can pass LESS (an OBJ's repeated `f 1 2 3`).
+  TriSetup last_blocked;
+  bool has_last_blocked = false;
   int blocks_x = 0;
   std::uint64_t fragments = 0;          // depth-test passes
   std::uint64_t tested = 0;             // covered pixel centers depth-tested (the work --max-fragments limits)
@@ -41,7 +61,8 @@ struct alignas(64) TileBuffers {
   void reset(int tile_x0, int tile_y0, int width, int height, int capacity_side);
 };
 
-// Side of a hierarchical-depth block, in pixels.
+// Side of a hierarchical-depth block, in pixels (8: a block's centers are
+// the 64 bits of TileBuffers::cover).
 inline constexpr int kDepthBlock = 8;
 
 // Pieces whose box (clipped to the tile) has at least this many pixel
@@ -54,9 +75,10 @@ inline constexpr int kBlockedMinPixels = 256;
 // is what the visibility buffer records for it.
 void rasterize(const TriSetup& t, TileBuffers& tile, std::uint32_t id = 1, bool perspective_correct = true);
 
-// Rasterizes every piece binned to tile `tile_index`, chunk by chunk in input
-// order, with the widest instruction set the CPU has (same result for all).
-void rasterize_tile(const std::vector<SetupChunk>& chunks, std::uint32_t chunk_count, int tile_index,
-                    TileBuffers& tile, bool perspective_correct);
+// Rasterizes every piece binned to tile `tile_index` (bins[c] holds chunk
+// c's bins), chunk by chunk in input order, with the widest instruction set
+// the CPU has (same result for all).
+void rasterize_tile(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins, std::uint32_t chunk_count,
+                    int tile_index, TileBuffers& tile, bool perspective_correct);
 
 }  // namespace shadelab

@@ -13,13 +13,16 @@
 #include <glm/matrix.hpp>
 
 #include "illumination/lights.h"
+#include "pipeline/binner.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
+#include "pipeline/shading_mode.h"
 #include "pipeline/triangle_setup.h"
 #include "pipeline/vertex_stage.h"
 #include "shadelab/error.h"
 #include "shadelab/illumination.h"
 #include "shadelab/render.h"
+#include "shadelab/texture.h"
 
 namespace shadelab {
 namespace {
@@ -50,6 +53,9 @@ void validate(const RenderSettings& s, const Scene& scene) {
   if (m.normals.size() != m.positions.size())
     throw std::invalid_argument("mesh has " + std::to_string(m.normals.size()) + " normals for " +
                                 std::to_string(m.positions.size()) + " positions");
+  if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
+    throw std::invalid_argument("mesh has " + std::to_string(m.uvs.size()) + " texture coordinates for " +
+                                std::to_string(m.positions.size()) + " positions");
   if (!m.vertex_material.empty() && m.vertex_material.size() != m.positions.size())
     throw std::invalid_argument("mesh vertex_material size does not match its positions");
   const Camera& c = scene.camera;
@@ -65,7 +71,10 @@ struct Renderer::Impl {
   Frame frame;
   VertexBuffers vertices;
   std::vector<SetupChunk> chunks;
+  std::vector<TileBins> bins;  // bins[c]: chunk c's pieces sorted into tiles
   std::vector<glm::vec3> flat_colors;
+  std::vector<glm::vec3> flat_specular;  // textured flat
+  std::vector<MaterialMaps> maps;        // per material, this frame's texture maps
   std::vector<TileBuffers> tiles;  // one per thread
   std::vector<ResolveScratch> scratch;  // one per thread
   std::vector<const PieceRef*> chunk_refs;
@@ -94,17 +103,30 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   materials.clear();
   for (const Material& m : mesh.materials) materials.push_back(fold_terms(m, settings.terms, scene.ambient, *model));
   if (materials.empty()) materials.push_back(fold_terms(Material{}, settings.terms, scene.ambient, *model));
+  // Texture maps apply when asked for, the mesh has UVs and a material has a
+  // map (mask mode has no color to scale); otherwise the frame is untextured.
+  maps.assign(materials.size(), MaterialMaps{});
+  bool textured = false;
+  if (settings.textures && !mesh.uvs.empty() && settings.shading != Shading::mask)
+    for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
+      const Material& m = mesh.materials[i];
+      maps[i].kd = m.map_kd && !m.map_kd->empty() ? m.map_kd.get() : nullptr;
+      maps[i].ks = m.map_ks && !m.map_ks->empty() ? m.map_ks.get() : nullptr;
+      textured |= maps[i].any();
+    }
 
   // 1. vertices
   auto t0 = Clock::now();
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const bool two_sided = settings.two_sided != TwoSided::off;
+  const ShadingMode& mode = shading_mode(settings.shading, two_sided, textured);
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       settings.shading, &env, &materials, model->shade, two_sided, threads};
+                       &mode, &env, &materials, model->shade, threads, maps.data(), model->shade_split};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
-  // 2-3. clipping, setup and binning, in chunks of input triangles
+  // 2-3. clipping, setup and binning, in chunks of input triangles (each
+  // chunk binned by the thread that set it up, while its records are in cache)
   t0 = Clock::now();
   TileGrid grid;
   grid.tile = settings.tile_size;
@@ -114,14 +136,17 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   const std::uint32_t chunk_count = (tri_count + kChunkTriangles - 1) / kChunkTriangles;
   if (chunk_count > 65535) throw std::invalid_argument("too many triangles");
   if (chunks.size() < chunk_count) chunks.resize(chunk_count);
-  if (settings.shading == Shading::flat) flat_colors.resize(tri_count);
-  SetupInput sin{&mesh, &vertices, vp, grid, settings.cull_back_faces, settings.shading,
-                 flat_colors.data(), &env, &materials, model->shade, tri_count <= kStreamRecordsMaxTriangles,
-                 settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f};
+  if (bins.size() < chunk_count) bins.resize(chunk_count);
+  if (mode.face) flat_colors.resize(tri_count);
+  if (mode.face && mode.textured) flat_specular.resize(tri_count);
+  SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials,
+                 model->shade, tri_count <= kStreamRecordsMaxTriangles, settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f, flat_specular.data(),
+                 maps.data(), model->shade_split};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
     const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
     setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[static_cast<std::size_t>(c)]);
+    bin_chunk(chunks[static_cast<std::size_t>(c)], grid, bins[static_cast<std::size_t>(c)]);
   }
   stats.ms_setup = ms_since(t0);
 
@@ -131,9 +156,9 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (scratch.size() < static_cast<std::size_t>(threads)) scratch.resize(static_cast<std::size_t>(threads));
   chunk_refs.resize(chunk_count);
   for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
-  ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), settings.shading, scene.background,
+  ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), &mode, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
-                   chunk_refs.data(), two_sided};
+                   chunk_refs.data(), two_sided, flat_specular.data(), maps.data(), model->shade_split};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
   std::atomic<std::uint64_t> tested{0};  // work done so far, against settings.max_fragments
@@ -145,7 +170,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     const int tw = std::min(grid.tile, settings.width - x0), th = std::min(grid.tile, settings.height - y0);
     bool empty = true;  // no piece binned here: skip the tile buffers altogether
     for (std::uint32_t c = 0; c < chunk_count && empty; ++c)
-      empty = chunks[c].offsets[static_cast<std::size_t>(t)] == chunks[c].offsets[static_cast<std::size_t>(t) + 1];
+      empty = bins[c].empty(t);
     if (empty) {
       const auto e0 = Clock::now();
       resolve_empty_tile(rin, x0, y0, tw, th, frame);
@@ -160,7 +185,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
     tile.tested = 0;
     tile.tested_limit = settings.max_fragments - spent;
     tile.hierarchical = settings.hierarchical_depth;
-    rasterize_tile(chunks, chunk_count, t, tile, settings.perspective_correct);
+    rasterize_tile(chunks, bins, chunk_count, t, tile, settings.perspective_correct);
     if (tested.fetch_add(tile.tested, std::memory_order_relaxed) + tile.tested > settings.max_fragments) continue;
     const auto r1 = Clock::now();
     visible += resolve_tile(rin, tile, frame, scratch[static_cast<std::size_t>(omp_get_thread_num())]);

@@ -5,6 +5,8 @@
 #include <iterator>
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
 #include "core/suggest.h"
 #include "shadelab/error.h"
 #include "shadelab/render.h"
@@ -13,6 +15,16 @@ namespace shadelab::cli {
 
 const char* const kExitCodesHelp =
     "Exit codes: 0 success, 1 render/compare failure, 2 usage error, 3 input error, 4 output error.";
+
+CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& summary, const std::string& footer) {
+  CLI::App* cmd = parent.add_subcommand(name, summary);
+  cmd->footer(footer + kExitCodesHelp);
+  return cmd;
+}
+
+void on_run(CLI::App& cmd, int& exit_code, std::function<int()> body) {
+  cmd.callback([body = std::move(body), &exit_code] { exit_code = guarded(body); });
+}
 
 int guarded(const std::function<int()>& body) {
   try {
@@ -39,12 +51,6 @@ int guarded(const std::function<int()>& body) {
 }
 
 void warn(const std::string& message) { std::cerr << "shadelab: warning: " << message << "\n"; }
-
-void check_threads_flag(int threads) {
-  if (threads < 0 || threads > kMaxThreads)
-    throw UsageError("--threads: must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads) +
-                     " (0 = all cores)");
-}
 
 std::string command_line(const std::string& fallback) {
   std::ifstream in("/proc/self/cmdline", std::ios::binary);

@@ -20,15 +20,18 @@ void warn(const std::string& message);  // "shadelab: warning: ..." on stderr
 // The closest of `candidates` to `word` (edit distance), or "" if none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
-// A --threads value: UsageError unless in [0, kMaxThreads] (0 = all cores).
-void check_threads_flag(int threads);
-
 // The command line as run (from /proc/self/cmdline, quoted where needed), for
 // JSON reports that say how to reproduce them; `fallback` when unreadable.
 std::string command_line(const std::string& fallback);
 
 // The text appended to every --help: exit codes.
 extern const char* const kExitCodesHelp;
+
+// A subcommand of `parent` whose --help ends with `footer` (if any) and the
+// exit codes.
+CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& summary, const std::string& footer = "");
+// When `cmd` runs: `body` through guarded(), its exit code into `exit_code`.
+void on_run(CLI::App& cmd, int& exit_code, std::function<int()> body);
 
 // Each subcommand registers itself on the app. The callback stores its exit
 // code in `exit_code`.

@@ -38,6 +38,12 @@ void write_depth_pfm(const std::string& path, const Frame& frame);
 void write_png_rgba_coverage(const std::string& path, const Frame& frame);
 // Coverage as an 8-bit grey PNG: 255 covered, 0 background.
 void write_coverage_png(const std::string& path, const Frame& frame);
+// Frame::primitive as a NumPy .npy file (format 1.0): little-endian uint32
+// ('<u4'), shape (height, width), C order, row 0 the top row; background
+// 0xffffffff. Exact for every id (a float image is not above 2^24).
+void write_primitive_npy(const std::string& path, const Frame& frame);
+// Frame::normal as an RGB PFM ("PF"): RGB = the normal's x, y, z.
+void write_normal_pfm(const std::string& path, const Frame& frame);
 
 // Reads .png (via stb_image) or .pfm (both "PF" and "Pf"). Throws InputError.
 Image read_image(const std::string& path);

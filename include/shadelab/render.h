@@ -69,6 +69,13 @@ struct RenderSettings {
   // Materials' texture maps are applied where the mesh has texture
   // coordinates; false (--no-textures) renders every material untextured.
   bool textures = true;
+  // Per-pixel outputs besides color, depth and coverage (Frame::primitive,
+  // Frame::normal). Off: the vectors stay empty and cost nothing; on or off,
+  // the colors are the same bits.
+  struct Outputs {
+    bool primitive = false;
+    bool normal = false;
+  } outputs;
 
   // Teaching switches: both default to the correct behaviour.
   bool perspective_correct = true;  // false = affine (screen-space) interpolation

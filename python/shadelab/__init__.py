@@ -54,7 +54,7 @@ def _source(scene, overrides):
     return path, text, label
 
 
-def render(scene=None, mesh=None, *, threads=0, **overrides):
+def render(scene=None, mesh=None, *, threads=0, outputs=(), **overrides):
     """Renders a scene as ``shadelab render --scene`` does, bit for bit.
 
     scene: a dict with the keys of docs/scene-format.md, the path of a scene
@@ -63,6 +63,11 @@ def render(scene=None, mesh=None, *, threads=0, **overrides):
     top-level key of the format and replaces it (``shading={"mode": "gouraud"}``,
     ``image={"width": 640, "height": 480}``); None removes a key. threads: as
     ``--threads`` (0 = all cores; the image does not depend on it).
+    outputs: per-pixel outputs besides color, depth and coverage, any of
+    "primitive" (Frame.primitive, H x W uint32: the front-most triangle's
+    index in the mesh, 0xffffffff = background) and "normal" (Frame.normal,
+    H x W x 3 float32: the world-space normal the mode used); the colors are
+    the same bits with or without them.
     Relative model paths are relative to the scene file, or to the working
     directory for a dict. Raises ValueError (bad scene, with the CLI's message
     and "did you mean"), OSError (a file that cannot be opened).
@@ -70,7 +75,9 @@ def render(scene=None, mesh=None, *, threads=0, **overrides):
     if mesh is not None and not isinstance(mesh, Mesh):
         raise TypeError(f"mesh must be a shadelab.Mesh, got {type(mesh).__name__}")
     path, text, label = _source(scene, overrides)
-    return _core._render(path, text, label, mesh, threads)
+    if isinstance(outputs, str):
+        outputs = (outputs,)
+    return _core._render(path, text, label, mesh, threads, [str(o) for o in outputs])
 
 
 def render_exact(scene=None, shape="sphere:0,0,0,1", *, threads=0, **overrides):

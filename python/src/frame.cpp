@@ -66,6 +66,29 @@ void bind_frame(py::module_& m) {
             return a;
           },
           "H x W bool: True where a surface was drawn")
+      .def_property_readonly(
+          "primitive",
+          [](py::object self) -> py::object {
+            const Frame& f = self.cast<const PyFrame&>().frame;
+            if (f.primitive.empty()) return py::none();
+            return readonly_view(f.primitive.data(), static_cast<std::size_t>(f.height),
+                                 static_cast<std::size_t>(f.width), self);
+          },
+          "H x W uint32: index of the front-most triangle of the mesh (0xffffffff = background), or None unless "
+          "render(..., outputs=(\"primitive\",))")
+      .def_property_readonly(
+          "normal",
+          [](py::object self) -> py::object {
+            const Frame& f = self.cast<const PyFrame&>().frame;
+            if (f.normal.empty()) return py::none();
+            const auto w = static_cast<py::ssize_t>(f.width), h = static_cast<py::ssize_t>(f.height);
+            constexpr py::ssize_t px = sizeof(glm::vec3), ch = sizeof(float);
+            py::array a(py::dtype::of<float>(), {h, w, py::ssize_t{3}}, {w * px, px, ch}, f.normal.data(), self);
+            a.attr("flags").attr("writeable") = false;
+            return a;
+          },
+          "H x W x 3 float32: the unit world-space normal the shading mode used (0 for background and mask), or "
+          "None unless render(..., outputs=(\"normal\",))")
       .def_property_readonly("stats", [](const PyFrame& f) { return f.stats; },
                              "dict with the keys of `shadelab render --frames` JSON for this one frame (None for "
                              "render_exact, as --shape has no rasterizer statistics)")

@@ -71,8 +71,15 @@ py::dict stats_dict(const ResolvedScene& rs, const RenderStats& st) {
 }
 
 PyFrame render_mesh(const std::optional<std::string>& path, const std::optional<std::string>& text,
-                    const std::string& label, const PyMesh* mesh, int threads) {
+                    const std::string& label, const PyMesh* mesh, int threads,
+                    const std::vector<std::string>& outputs) {
   const SceneSpec spec = read_spec(path, text, label);
+  RenderSettings::Outputs wanted;
+  for (const std::string& o : outputs) {
+    if (o == "primitive") wanted.primitive = true;
+    else if (o == "normal") wanted.normal = true;
+    else throw py::value_error("outputs: unknown per-pixel output '" + o + "' (known: primitive, normal)");
+  }
   const RenderSettings base = base_settings(threads);
   ResolvedScene rs;
   PyFrame out;
@@ -80,6 +87,7 @@ PyFrame render_mesh(const std::optional<std::string>& path, const std::optional<
   {
     py::gil_scoped_release release;
     rs = mesh ? resolve_scene(spec, base, Limits{}, mesh->mesh) : resolve_scene(spec, base, Limits{});
+    rs.settings.outputs = wanted;
     Renderer renderer(rs.settings);
     out.frame = renderer.render(rs.scene);
     stats = renderer.stats();
@@ -115,7 +123,7 @@ PyFrame render_shape(const std::optional<std::string>& path, const std::optional
 
 void bind_render(py::module_& m) {
   m.def("_render", &render_mesh, py::arg("path"), py::arg("text"), py::arg("label"), py::arg("mesh"),
-        py::arg("threads"));
+        py::arg("threads"), py::arg("outputs"));
   m.def("_render_exact", &render_shape, py::arg("path"), py::arg("text"), py::arg("label"), py::arg("shape"),
         py::arg("threads"));
   m.def(

@@ -44,6 +44,7 @@ struct NumberFlags {
 
 struct RenderArgs {
   std::string model, output, scene_file, depth_out, coverage_out, shape;
+  std::string primitive_out, normal_out;  // per-pixel outputs (Frame::primitive, Frame::normal)
   std::string mode, terms, interpolation, mtl, two_sided;
   SceneFlags scene;  // camera, lights, material, size, lighting (shared with compare)
   NumberFlags text;
@@ -154,16 +155,18 @@ int run(RenderArgs& a) {
   check_output(a.output, "-o", {".png", ".pfm", ".hdr"});
   check_output(a.depth_out, "--depth", {".pfm"});
   check_output(a.coverage_out, "--coverage", {".png"});
+  check_output(a.primitive_out, "--write-primitive", {".npy"});
+  check_output(a.normal_out, "--write-normal", {".pfm"});
   {
-    const std::string outs[3] = {a.output, a.depth_out, a.coverage_out};
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
+    const std::string outs[5] = {a.output, a.depth_out, a.coverage_out, a.primitive_out, a.normal_out};
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j)
         if (!outs[i].empty() && outs[i] == outs[j]) throw UsageError("two outputs are both " + outs[i]);
   }
   SceneSpec spec;
   if (!a.scene_file.empty()) spec = parse_scene_json(a.scene_file);
   merge_spec(spec, spec_from_flags(a));
-  for (const std::string& out : {a.output, a.depth_out, a.coverage_out}) {
+  for (const std::string& out : {a.output, a.depth_out, a.coverage_out, a.primitive_out, a.normal_out}) {
     same_file_guard(out, a.model);
     same_file_guard(out, a.scene_file);
     if (spec.model) same_file_guard(out, *spec.model);
@@ -196,6 +199,10 @@ int run(RenderArgs& a) {
                      " pixels; the image writers take at most " + std::to_string(kMaxWritablePixels) +
                      " (16384x16384)");
 
+  rs.settings.outputs.primitive = !a.primitive_out.empty();
+  rs.settings.outputs.normal = !a.normal_out.empty();
+  if (shape && (rs.settings.outputs.primitive || rs.settings.outputs.normal))
+    throw UsageError("--write-primitive and --write-normal need a mesh; --shape has no triangles to report");
   Renderer renderer(rs.settings);
   Frame analytic_frame;
   const Frame* frame = nullptr;
@@ -244,6 +251,8 @@ int run(RenderArgs& a) {
   write_color(a.output, frame->width, frame->height, frame->color);
   if (!a.depth_out.empty()) write_depth_pfm(a.depth_out, *frame);
   if (!a.coverage_out.empty()) write_coverage_png(a.coverage_out, *frame);
+  if (!a.primitive_out.empty()) write_primitive_npy(a.primitive_out, *frame);
+  if (!a.normal_out.empty()) write_normal_pfm(a.normal_out, *frame);
   if (isatty(STDERR_FILENO))
     std::cerr << "wrote " << a.output << " (" << frame->width << "x" << frame->height << ", "
               << shading_name(rs.settings.shading) << ", " << rs.scene.mesh.triangle_count() << " triangles)\n";
@@ -269,6 +278,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", args->text.frames, "benchmark: render N more frames after a warm-up, print a JSON line");
   cmd->add_option("--depth", args->depth_out, "also write window depth as a one-channel PFM");
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
+  cmd->add_option("--write-primitive", args->primitive_out, "also write the front-most input triangle's index per pixel: .npy, uint32 HxW, 0xffffffff = background");
+  cmd->add_option("--write-normal", args->normal_out, "also write the world-space shading normal per pixel as an RGB PFM (xyz)");
   cmd->add_option("--tile-size", args->text.tile, "tile side in pixels, 4..1024 (default 128; speed only, the image does not change)");
   cmd->add_option("--interpolation", args->interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd->add_flag("--no-renormalize", args->no_renormalize, "teaching: Phong without renormalizing the interpolated normal");

@@ -387,6 +387,32 @@ void write_coverage_png(const std::string& path, const Frame& frame) {
   write_png(path, frame.width, frame.height, 1, bytes);
 }
 
+void write_primitive_npy(const std::string& path, const Frame& frame) {
+  check_buffer(path, frame.width, frame.height, frame.primitive.size());
+  std::string header = "{'descr': '<u4', 'fortran_order': False, 'shape': (" + std::to_string(frame.height) + ", " +
+                       std::to_string(frame.width) + "), }";
+  // magic (6) + version (2) + header length (2) + header, padded with
+  // spaces and a newline to a multiple of 64 bytes (the format's alignment)
+  const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
+  header.append(total - 10 - header.size() - 1, ' ');
+  header.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(header.size() & 0xFFu));
+  out.push_back(static_cast<char>(header.size() >> 8));
+  out += header;
+  out.reserve(out.size() + frame.primitive.size() * 4);
+  for (std::uint32_t id : frame.primitive)
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((id >> (8 * i)) & 0xFFu));
+  write_file_atomic(path, out.data(), out.size());
+}
+
+void write_normal_pfm(const std::string& path, const Frame& frame) {
+  check_buffer(path, frame.width, frame.height, frame.normal.size());
+  write_pfm(path, "PF", frame.width, frame.height, 3, [&](std::string& out, std::size_t i) {
+    for (int c = 0; c < 3; ++c) put_f32_le(out, frame.normal[i][c]);
+  });
+}
+
 PackedImage read_packed_image(const std::string& path) {
   const std::string ext = extension_of(path);
   if (ext != ".png" && ext != ".pfm")

@@ -75,6 +75,7 @@ struct Renderer::Impl {
   std::vector<glm::vec3> flat_colors;
   std::vector<glm::vec3> flat_specular;  // textured flat
   std::vector<MaterialMaps> maps;        // per material, this frame's texture maps
+  std::vector<glm::vec3> world_normals;  // Gouraud with Frame::normal asked for: per vertex
   std::vector<TileBuffers> tiles;  // one per thread
   std::vector<ResolveScratch> scratch;  // one per thread
   std::vector<const PieceRef*> chunk_refs;
@@ -95,6 +96,10 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   const Mesh& mesh = scene.mesh;
   const Viewport vp(settings.width, settings.height);
   frame.resize(settings.width, settings.height);
+  // Per-pixel outputs: sized when asked for, else empty (nothing to write).
+  const std::size_t pixels = frame.color.size();
+  if (settings.outputs.primitive) frame.primitive.resize(pixels); else frame.primitive.clear();
+  if (settings.outputs.normal) frame.normal.resize(pixels); else frame.normal.clear();
 
   // Lighting environment: world space, local viewer at the eye.
   const IlluminationModel* model = find_illumination_model(settings.lighting);
@@ -120,8 +125,13 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const bool two_sided = settings.two_sided != TwoSided::off;
   const ShadingMode& mode = shading_mode(settings.shading, two_sided, textured);
+  // Gouraud's Frame::normal needs the vertices' world normals, which its
+  // varyings (colors) do not keep.
+  const bool vertex_normals = settings.outputs.normal && settings.shading == Shading::gouraud;
+  if (vertex_normals) world_normals.resize(mesh.positions.size());
   VertexStageInput vin{&mesh, scene.model, scene.camera.projection(aspect) * scene.camera.view(), vp,
-                       &mode, &env, &materials, model->shade, threads, maps.data(), model->shade_split};
+                       &mode, &env, &materials, model->shade, threads, maps.data(), model->shade_split,
+                       vertex_normals ? world_normals.data() : nullptr};
   run_vertex_stage(vin, vertices);
   stats.ms_vertex = ms_since(t0);
 
@@ -158,7 +168,8 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   for (std::uint32_t c = 0; c < chunk_count; ++c) chunk_refs[c] = chunks[c].refs.data();
   ResolveInput rin{&mesh, &vertices, &chunks, flat_colors.data(), &mode, scene.background,
                    settings.perspective_correct, settings.renormalize, &env, &materials, model->shade,
-                   chunk_refs.data(), two_sided, flat_specular.data(), maps.data(), model->shade_split};
+                   chunk_refs.data(), two_sided, flat_specular.data(), maps.data(), model->shade_split,
+                   settings.outputs.primitive, settings.outputs.normal, vertex_normals ? world_normals.data() : nullptr};
   std::uint64_t fragments = 0, visible = 0;
   double raster_ms = 0, shade_ms = 0;
   std::atomic<std::uint64_t> tested{0};  // work done so far, against settings.max_fragments

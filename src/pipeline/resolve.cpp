@@ -403,6 +403,49 @@ struct ResolveTile {
     }
   }
 
+  // Frame::normal at the visible pixels, into nrm (tile indices): the
+  // normal the mode used, computed again with the same operations (so the
+  // same bits; the color code does not change for it).
+  //   flat     the input triangle's face normal (as the face hook)
+  //   gouraud  the vertices' world normals (VertexStageInput::world_normals)
+  //            interpolated and renormalized
+  //   phong    the interpolated normal, renormalized if the frame does, the
+  //            face normal where it cancels out (as phong_batches)
+  // and flipped where two-sided lighting lit the piece with -n; mask: 0.
+  void normals(glm::vec3* __restrict nrm) const {
+    const Shading shading = in.mode->shading;
+    const std::size_t stride = static_cast<std::size_t>(in.vb->stride);
+    const int no = in.mode->varyings.normal;
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t i = tidx[j];
+      const PieceRef& t = src.piece(i);
+      glm::vec3 n(0.0f);
+      if (shading == Shading::flat) {
+        n = face_normal(in, t);
+      } else if (shading != Shading::mask) {
+        float b0, b1, b2;
+        src.weights(t, i, b0, b1, b2);
+        glm::vec3 a, b, c;
+        if (shading == Shading::phong) {
+          const auto at = [&](std::uint32_t v) {
+            const float* p = src.var + v * stride + static_cast<std::size_t>(no);
+            return glm::vec3(p[0], p[1], p[2]);
+          };
+          a = at(t.v[0]), b = at(t.v[1]), c = at(t.v[2]);
+        } else {
+          a = in.world_normals[t.v[0]], b = in.world_normals[t.v[1]], c = in.world_normals[t.v[2]];
+        }
+        n = b0 * a + b1 * b + b2 * c;
+        if (shading == Shading::gouraud || in.renormalize) {
+          n = safe_normalize(n);
+          if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) n = face_normal(in, t);
+        }
+      }
+      if (in.two_sided && shading != Shading::mask && src.back(i)) n = -n;
+      nrm[i] = n;
+    }
+  }
+
   void phong() const { phong_batches<false>(); }
   void phong_textured() const { phong_batches<true>(); }
 
@@ -526,6 +569,24 @@ void write_row(Frame& frame, std::size_t f0, std::size_t n, const float* __restr
     std::memset(cov, 0, n);
 }
 
+// The per-pixel outputs asked for (ResolveInput::primitive, normal) of
+// pixels [0, n) of the frame row starting at f0: from `vis` (the piece ids)
+// and `tnrm` (the tile's normals), or background where `vis` is null.
+void write_outputs_row(const ResolveInput& in, Frame& frame, std::size_t f0, std::size_t n,
+                       const std::uint32_t* __restrict vis, const glm::vec3* __restrict tnrm) {
+  if (in.primitive) {
+    std::uint32_t* __restrict prim = frame.primitive.data() + f0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t id = vis ? vis[k] : 0u;
+      prim[k] = id != 0 ? in.chunk_refs[piece_chunk(id)][piece_index(id)].tri : kNoPrimitive;
+    }
+  }
+  if (in.normal) {
+    glm::vec3* __restrict nrm = frame.normal.data() + f0;
+    for (std::size_t k = 0; k < n; ++k) nrm[k] = vis && vis[k] != 0 ? tnrm[k] : glm::vec3(0.0f);
+  }
+}
+
 void finish_rows() {
 #if defined(__SSE2__)
   _mm_sfence();  // streaming stores are weakly ordered: complete them before the frame is read
@@ -540,6 +601,9 @@ void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Fr
   const float bg[3] = {in.background.x, in.background.y, in.background.z};
   for (int ty = 0; ty < h; ++ty)
     write_row(frame, frame.index(x0, y0 + ty), static_cast<std::size_t>(w), nullptr, nullptr, nullptr, bg);
+  if (in.primitive || in.normal)
+    for (int ty = 0; ty < h; ++ty)
+      write_outputs_row(in, frame, frame.index(x0, y0 + ty), static_cast<std::size_t>(w), nullptr, nullptr);
   finish_rows();
 }
 
@@ -579,12 +643,24 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   // Pass 2: the visible pixels only, into the tile's colors.
   const PixelSource src{tile.vis.data(), in.chunk_refs, in.chunks, tile.w0.data(), tile.w1.data(),
                         tile.w2.data(), in.vb->varyings.data()};
-  in.mode->resolve(ResolveTile{in, tcol, tidx, count, src, tile.x0, tile.y0, tile.w});
+  const ResolveTile rt{in, tcol, tidx, count, src, tile.x0, tile.y0, tile.w};
+  in.mode->resolve(rt);
+  glm::vec3* tnrm = nullptr;
+  if (in.normal) {  // the per-pixel normal output, a pass of its own
+    if (scratch.normal.size() < n) scratch.normal.resize(n);
+    tnrm = scratch.normal.data();
+    rt.normals(tnrm);
+  }
   // Pass 3: depth, coverage and colors to the frame, row by row.
   for (int ty = 0; ty < tile.h; ++ty) {
     const std::size_t row = static_cast<std::size_t>(ty) * w;
     write_row(frame, frame.index(tile.x0, tile.y0 + ty), w, tile.depth.data() + row, tile.vis.data() + row, tcol + row, bg);
   }
+  if (in.primitive || in.normal)
+    for (int ty = 0; ty < tile.h; ++ty) {
+      const std::size_t row = static_cast<std::size_t>(ty) * w;
+      write_outputs_row(in, frame, frame.index(tile.x0, tile.y0 + ty), w, tile.vis.data() + row, tnrm ? tnrm + row : nullptr);
+    }
   finish_rows();
   return count;
 }

@@ -13,7 +13,9 @@
 // the visible pixels: gouraud pixel by pixel (one vector per color), phong
 // in batches of kShadeBatch (interpolation and normalization in lanes, then
 // the illumination model), into the tile buffer; (3) depth, coverage and
-// colors to the frame, row by row, with streaming stores.
+// colors to the frame, row by row, with streaming stores. Per-pixel outputs,
+// when asked for, have passes of their own: the normal after (2), the
+// primitive in (3); the color passes are the same code either way.
 #pragma once
 #include <vector>
 
@@ -40,6 +42,10 @@ struct ResolveInput {
   const glm::vec3* flat_specular = nullptr;  // flat: the specular part per input triangle
   const MaterialMaps* maps = nullptr;        // per material (as `materials`)
   ShadeSplitFn shade_split = nullptr;        // phong
+  // per-pixel outputs (RenderSettings::outputs): written to the frame only if set
+  bool primitive = false;                     // Frame::primitive
+  bool normal = false;                        // Frame::normal
+  const glm::vec3* world_normals = nullptr;   // Gouraud's normal: each vertex's unit world normal
 };
 
 // Per-thread scratch of the resolve stage, reused across tiles and frames;
@@ -47,6 +53,7 @@ struct ResolveInput {
 struct alignas(64) ResolveScratch {
   std::vector<std::uint32_t> tile_index;  // visible pixels: index in the tile
   std::vector<glm::vec3> color;           // the tile's colors, copied to the frame row by row
+  std::vector<glm::vec3> normal;          // the tile's normals (ResolveInput::normal only)
 };
 
 // A tile no piece was binned to: background, depth 1, coverage 0, written

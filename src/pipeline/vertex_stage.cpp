@@ -146,6 +146,8 @@ struct VertexBlock {
         const glm::vec3 u = safe_normalize(v);
         w.nx[j] = u.x, w.ny[j] = u.y, w.nz[j] = u.z;
       }
+      if (in.world_normals)  // Frame::normal of Gouraud: the normals its vertices are lit with
+        for (int j = 0; j < n; ++j) in.world_normals[first + static_cast<std::size_t>(j)] = glm::vec3(w.nx[j], w.ny[j], w.nz[j]);
     }
     if (mode.vertex) mode.vertex(in, first, n, w, out.varyings.data() + first * stride);
   }

@@ -54,6 +54,7 @@ struct VertexStageInput {
   int threads = 1;                            // OpenMP threads for the stage (the renderer's count)
   const MaterialMaps* maps = nullptr;         // textured gouraud: per material (as `materials`)
   ShadeSplitFn shade_split = nullptr;         // textured gouraud
+  glm::vec3* world_normals = nullptr;         // if set (modes with normals): each vertex's unit world normal
 };
 
 // The vertex hooks of the shading modes (see shading_mode.h).

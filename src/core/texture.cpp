@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace shadelab {
@@ -55,9 +56,16 @@ glm::vec4 sample_bilinear(const TextureLevel& level, glm::vec2 uv) {
   const double y = static_cast<double>(uv.y) * level.height - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const float a = static_cast<float>(x - fx), b = static_cast<float>(y - fy);
-  // Indices reduced modulo the size first, so huge coordinates cannot overflow int.
-  const int i0 = wrap(static_cast<int>(std::fmod(fx, level.width)), level.width);
-  const int j0 = wrap(static_cast<int>(std::fmod(fy, level.height)), level.height);
+  // Indices reduced modulo the size first, so huge coordinates cannot
+  // overflow int: an integer remainder where the floor fits in 62 bits (the
+  // same value as fmod, which is exact, at a fraction of its cost), fmod beyond.
+  const auto reduce = [](double f, int n) {
+    constexpr double kExactInt = 4.0e18;
+    return std::fabs(f) < kExactInt ? static_cast<int>(static_cast<std::int64_t>(f) % n)
+                                    : static_cast<int>(std::fmod(f, n));
+  };
+  const int i0 = wrap(reduce(fx, level.width), level.width);
+  const int j0 = wrap(reduce(fy, level.height), level.height);
   const int i1 = wrap(i0 + 1, level.width), j1 = wrap(j0 + 1, level.height);
   return (1.0f - b) * ((1.0f - a) * level.at(i0, j0) + a * level.at(i1, j0)) +
          b * ((1.0f - a) * level.at(i0, j1) + a * level.at(i1, j1));
@@ -66,9 +74,14 @@ glm::vec4 sample_bilinear(const TextureLevel& level, glm::vec2 uv) {
 float texture_lod(const Texture& t, glm::vec2 dx, glm::vec2 dy) {
   if (t.empty()) return 0.0f;
   const float w = static_cast<float>(t.levels[0].width), h = static_cast<float>(t.levels[0].height);
-  const float rx = std::hypot(dx.x * w, dx.y * h), ry = std::hypot(dy.x * w, dy.y * h);
-  const float rho = std::max(rx, ry);
-  return rho > 0.0f ? std::log2(rho) : -1e30f;
+  // lambda = log2 max(|dx|, |dy|) = 0.5 log2 max(|dx|^2, |dy|^2): squared
+  // lengths (summed in double: no overflow or underflow) and one log2f, no
+  // hypot. A max past float's range is inf (lambda inf: the last level), one
+  // below it 0 (magnified), as the lengths themselves would give.
+  const double ax = static_cast<double>(dx.x * w), ay = static_cast<double>(dx.y * h);
+  const double bx = static_cast<double>(dy.x * w), by = static_cast<double>(dy.y * h);
+  const float rho2 = static_cast<float>(std::max(ax * ax + ay * ay, bx * bx + by * by));
+  return rho2 > 0.0f ? 0.5f * std::log2(rho2) : -1e30f;
 }
 
 glm::vec4 sample_texture(const Texture& t, glm::vec2 uv, float lod) {

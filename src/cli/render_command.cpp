@@ -28,6 +28,7 @@ namespace {
 
 struct RenderArgs {
   std::string model, output, depth_out, coverage_out, mode;
+  std::string primitive_out, normal_out;  // per-pixel outputs (Frame::primitive, Frame::normal)
   SceneFlags scene;  // the scene flag group (shared with compare and budget)
   LimitFlags limits;  // --max-size ... --max-fragments
   ThreadsFlag threads;
@@ -47,25 +48,32 @@ int run(RenderArgs& a) {
   check_output_file(a.output, "-o", {".png", ".pfm", ".hdr"});
   check_output_file(a.depth_out, "--depth", {".pfm"});
   check_output_file(a.coverage_out, "--coverage", {".png"});
+  check_output_file(a.primitive_out, "--write-primitive", {".npy"});
+  check_output_file(a.normal_out, "--write-normal", {".pfm"});
   {
-    const std::string outs[3] = {a.output, a.depth_out, a.coverage_out};
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
+    const std::string outs[5] = {a.output, a.depth_out, a.coverage_out, a.primitive_out, a.normal_out};
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j)
         if (!outs[i].empty() && outs[i] == outs[j]) throw UsageError("two outputs are both " + outs[i]);
   }
   SceneRequest req = build_scene_request(a.scene, a.limits, a.threads, a.model);
   if (!a.mode.empty()) req.spec.shading = parse_mode(a.mode, "--mode");
   req.base.tile_size = tile;
-  for (const std::string& out : {a.output, a.depth_out, a.coverage_out}) refuse_overwriting_inputs(out, a.scene, req);
+  for (const std::string& out : {a.output, a.depth_out, a.coverage_out, a.primitive_out, a.normal_out})
+    refuse_overwriting_inputs(out, a.scene, req);
   if (req.shape && frames > 0) throw UsageError("--frames times the rasterizer; it does not apply to --shape");
+  if (req.shape && (!a.primitive_out.empty() || !a.normal_out.empty()))
+    throw UsageError("--write-primitive and --write-normal need a mesh; --shape has no triangles to report");
 
-  const ResolvedScene rs = resolve_request(req);
+  ResolvedScene rs = resolve_request(req);
   if (static_cast<std::uint64_t>(rs.settings.width) * static_cast<std::uint64_t>(rs.settings.height) > kMaxWritablePixels)
     throw UsageError("image " + std::to_string(rs.settings.width) + "x" + std::to_string(rs.settings.height) + " has " +
                      std::to_string(static_cast<std::uint64_t>(rs.settings.width) * rs.settings.height) +
                      " pixels; the image writers take at most " + std::to_string(kMaxWritablePixels) +
                      " (16384x16384)");
 
+  rs.settings.outputs.primitive = !a.primitive_out.empty();
+  rs.settings.outputs.normal = !a.normal_out.empty();
   Renderer renderer(rs.settings);
   Frame analytic_frame;
   const Frame* frame = nullptr;
@@ -113,6 +121,8 @@ int run(RenderArgs& a) {
   write_color(a.output, frame->width, frame->height, frame->color);
   if (!a.depth_out.empty()) write_depth_pfm(a.depth_out, *frame);
   if (!a.coverage_out.empty()) write_coverage_png(a.coverage_out, *frame);
+  if (!a.primitive_out.empty()) write_primitive_npy(a.primitive_out, *frame);
+  if (!a.normal_out.empty()) write_normal_pfm(a.normal_out, *frame);
   if (isatty(STDERR_FILENO))
     std::cerr << "wrote " << a.output << " (" << frame->width << "x" << frame->height << ", "
               << shading_name(rs.settings.shading) << ", " << rs.scene.mesh.triangle_count() << " triangles)\n";
@@ -135,6 +145,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", args->frames, "benchmark: render N more frames after a warm-up, print a JSON line");
   cmd->add_option("--depth", args->depth_out, "also write window depth as a one-channel PFM");
   cmd->add_option("--coverage", args->coverage_out, "also write coverage as a PNG (255 = covered)");
+  cmd->add_option("--write-primitive", args->primitive_out, "also write the front-most input triangle's index per pixel: .npy, uint32 HxW, 0xffffffff = background");
+  cmd->add_option("--write-normal", args->normal_out, "also write the world-space shading normal per pixel as an RGB PFM (xyz)");
   cmd->add_option("--tile-size", args->tile, "tile side in pixels, 4..1024 (default 128; speed only, the image does not change)");
   add_limit_flags(*cmd, args->limits, LimitSet::renders);
   on_run(*cmd, exit_code, [args] { return run(*args); });

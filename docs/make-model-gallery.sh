@@ -35,6 +35,16 @@ mkdir -p "$OUT"
   echo "pixels, and \`--two-sided on\` changes nothing (0.081)."
   echo
 } > "$MD"
+# The warnings a render printed, as a code block under its image (nothing if none).
+warnings_block() {
+  if [ -n "$1" ]; then
+    echo '```'
+    echo "$1"
+    echo '```'
+    echo
+  fi
+}
+
 for obj in $(find "$SHARED" -name '*.obj' | sort); do
   folder=$(basename "$(dirname "$obj")")
   name=$(basename "$obj" .obj)
@@ -45,12 +55,7 @@ for obj in $(find "$SHARED" -name '*.obj' | sort); do
     echo
     echo "![$folder $name]($(echo "$png" | sed 's|^docs/||'))"
     echo
-    if [ -n "$warnings" ]; then
-      echo '```'
-      echo "$warnings"
-      echo '```'
-      echo
-    fi
+    warnings_block "$warnings"
   } >> "$MD"
 done
 # The textured examples the project generates (models/*.obj with an MTL
@@ -76,12 +81,7 @@ for obj in $(find models -name '*.obj' | sort); do
     echo
     echo "![$name]($(echo "$png" | sed 's|^docs/||'))"
     echo
-    if [ -n "$warnings" ]; then
-      echo '```'
-      echo "$warnings"
-      echo '```'
-      echo
-    fi
+    warnings_block "$warnings"
   } >> "$MD"
 done
 echo "make-model-gallery: wrote $MD and $OUT/"

@@ -51,51 +51,40 @@ void require_shape(const py::array& a, const char* name, py::ssize_t rows, py::s
   throw UsageError(std::string(name) + " must have shape " + want + ", got " + shape_text(a));
 }
 
-std::string row_text(const float* v) {
-  return "(" + py::repr(py::float_(v[0])).cast<std::string>() + ", " + py::repr(py::float_(v[1])).cast<std::string>() +
-         ", " + py::repr(py::float_(v[2])).cast<std::string>() + ")";
+// "(x, y[, z])" as Python prints the floats.
+std::string row_text(const float* v, int cols = 3) {
+  std::string t = "(";
+  for (int k = 0; k < cols; ++k) t += (k ? ", " : "") + py::repr(py::float_(v[k])).cast<std::string>();
+  return t + ")";
 }
 
-// (N, 3) real numbers -> float32 vec3s, each finite and within the loader's bound.
+// (N, C) real numbers -> float32 rows of C (positions and normals: vec3; uvs:
+// vec2), each finite and within the OBJ loader's bound.
+template <typename Row>
+std::vector<Row> read_rows(const py::handle& obj, const char* name, py::ssize_t rows) {
+  constexpr int kCols = Row::length();
+  py::array a = as_array(obj, name);
+  require_kind(a, name, "fiu", "a float array (float32 or float64)");
+  require_shape(a, name, rows, kCols);
+  const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  const float* data = f.data();
+  const auto n = static_cast<std::size_t>(f.shape(0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < kCols; ++k)
+      if (!(std::abs(static_cast<double>(data[kCols * i + k])) <= kMaxCoordinate))
+        throw UsageError(std::string(name) + "[" + std::to_string(i) + "] = " + row_text(data + kCols * i, kCols) +
+                         (std::isfinite(data[kCols * i + k]) ? " is beyond +-1e15 (the OBJ loader's limit)"
+                                                             : " is not finite (as float32)"));
+  std::vector<Row> out(n);
+  std::memcpy(out.data(), data, n * sizeof(Row));
+  return out;
+}
+
 std::vector<glm::vec3> read_vec3s(const py::handle& obj, const char* name, py::ssize_t rows) {
-  py::array a = as_array(obj, name);
-  require_kind(a, name, "fiu", "a float array (float32 or float64)");
-  require_shape(a, name, rows, 3);
-  const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-  const float* data = f.data();
-  const auto n = static_cast<std::size_t>(f.shape(0));
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-      if (!(std::abs(static_cast<double>(data[3 * i + k])) <= kMaxCoordinate))
-        throw UsageError(std::string(name) + "[" + std::to_string(i) + "] = " + row_text(data + 3 * i) +
-                         (std::isfinite(data[3 * i + k]) ? " is beyond +-1e15 (the OBJ loader's limit)"
-                                                         : " is not finite (as float32)"));
-  std::vector<glm::vec3> out(n);
-  std::memcpy(out.data(), data, n * sizeof(glm::vec3));
-  return out;
+  return read_rows<glm::vec3>(obj, name, rows);
 }
-
-// (N, 2) real numbers -> float32 texture coordinates, each finite and within
-// the loader's bound (as OBJ vt lines).
-std::vector<glm::vec2> read_uvs(const py::handle& obj, py::ssize_t rows) {
-  const char* name = "uvs";
-  py::array a = as_array(obj, name);
-  require_kind(a, name, "fiu", "a float array (float32 or float64)");
-  require_shape(a, name, rows, 2);
-  const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-  const float* data = f.data();
-  const auto n = static_cast<std::size_t>(f.shape(0));
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 2; ++k)
-      if (!(std::abs(static_cast<double>(data[2 * i + k])) <= kMaxCoordinate))
-        throw UsageError("uvs[" + std::to_string(i) + "] = (" + py::repr(py::float_(data[2 * i])).cast<std::string>() +
-                         ", " + py::repr(py::float_(data[2 * i + 1])).cast<std::string>() + ")" +
-                         (std::isfinite(data[2 * i + k]) ? " is beyond +-1e15 (the OBJ loader's limit)"
-                                                         : " is not finite (as float32)"));
-  std::vector<glm::vec2> out(n);
-  std::memcpy(out.data(), data, n * sizeof(glm::vec2));
-  return out;
-}
+// Texture coordinates, checked as OBJ vt lines.
+std::vector<glm::vec2> read_uvs(const py::handle& obj, py::ssize_t rows) { return read_rows<glm::vec2>(obj, "uvs", rows); }
 
 // Integers in [0, bound) from an integer array of the given shape.
 std::vector<std::uint32_t> read_indices(const py::handle& obj, const char* name, py::ssize_t rows, py::ssize_t cols,

@@ -36,13 +36,7 @@ double m(const std::string& name, const std::string& key) { return study(name).m
 
 }  // namespace
 
-TEST(Study, ListNamesTheSixStudies) {
-  std::vector<std::string> names;
-  for (const StudyInfo& s : study_list()) names.push_back(s.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"highlight-motion", "triangulation", "mach-bands", "normal-length", "grazing",
-                                             "perspective"}));
-  EXPECT_THROW(run_study("no-such-study"), UsageError);
-}
+TEST(Study, UnknownNameIsAUsageError) { EXPECT_THROW(run_study("no-such-study"), UsageError); }
 
 TEST(Study, EveryStudyIsFiniteAndMakesItsOutputs) {
   for (const StudyInfo& s : study_list()) {

@@ -18,6 +18,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
+#include "frame_variants.h"
 #include "shadelab/cpu_dispatch.h"
 #include "shadelab/generators.h"
 #include "shadelab/render.h"
@@ -205,7 +206,9 @@ TEST(PixelOutputs, PrimitiveIsTheRayCastTriangleAndNormalTheInterpolatedOne) {
       SCOPED_TRACE(std::string(ns.name) + " " + mc.name);
       Renderer r(settings(mc.shading, true));
       const Frame& f = r.render(ns.scene);
-      if (std::string(ns.name) == "floor") EXPECT_GT(r.stats().triangles_clipped, 0u) << "the floor must cross the near plane";
+      if (std::string(ns.name) == "floor") {
+        EXPECT_GT(r.stats().triangles_clipped, 0u) << "the floor must cross the near plane";
+      }
       ASSERT_EQ(f.primitive.size(), f.color.size());
       ASSERT_EQ(f.normal.size(), f.color.size());
       int checked = 0, background = 0, normals = 0;
@@ -233,7 +236,9 @@ TEST(PixelOutputs, PrimitiveIsTheRayCastTriangleAndNormalTheInterpolatedOne) {
         }
       EXPECT_GT(checked, 300) << "too few interior pixels to say anything";
       EXPECT_GT(normals, 200) << "too few normals checked";
-      if (std::string(ns.name) != "floor") EXPECT_GT(background, 100);
+      if (std::string(ns.name) != "floor") {
+        EXPECT_GT(background, 100);
+      }
     }
 }
 
@@ -303,29 +308,18 @@ TEST(PixelOutputs, ReusedRendererEmptiesOutputsTurnedOff) {
 }
 
 TEST(PixelOutputs, OutputsAreBitIdenticalAcrossThreadsTilesAndIsa) {
-  const KernelIsa saved = kernel_isa();
   for (const NamedScene& ns : scenes())
     for (const ModeCase& mc : kModes) {
       SCOPED_TRACE(std::string(ns.name) + " " + mc.name);
       RenderSettings rs = settings(mc.shading, true);
       rs.two_sided = TwoSided::automatic;
+      const KernelIsa saved = kernel_isa();
       set_kernel_isa(KernelIsa::baseline);
       const Frame ref = render(ns.scene, rs);
-      for (KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
-        if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa())) {
-          std::printf("[ SKIPPED  ] %s: this CPU has no %s\n", mc.name, kernel_isa_name(isa));
-          continue;
-        }
-        set_kernel_isa(isa);
-        for (int threads : {1, 2})
-          for (int tile : {16, 128}) {
-            rs.threads = threads, rs.tile_size = tile;
-            const Frame f = render(ns.scene, rs);
-            EXPECT_EQ(f.primitive, ref.primitive) << kernel_isa_name(isa) << " threads " << threads << " tile " << tile;
-            EXPECT_TRUE(same_bytes(f.normal.data(), ref.normal.data(), ref.normal.size() * sizeof(ref.normal[0])))
-                << kernel_isa_name(isa) << " threads " << threads << " tile " << tile;
-          }
-      }
+      set_kernel_isa(saved);
+      shadelab::testing::for_each_frame_variant(ns.scene, rs, mc.name, [&](const Frame& f, const std::string& where) {
+        EXPECT_EQ(f.primitive, ref.primitive) << where;
+        EXPECT_TRUE(same_bytes(f.normal.data(), ref.normal.data(), ref.normal.size() * sizeof(ref.normal[0]))) << where;
+      });
     }
-  set_kernel_isa(saved);
 }

@@ -18,6 +18,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "frame_variants.h"
 #include "shadelab/cpu_dispatch.h"
 #include "shadelab/render.h"
 #include "shadelab/texture.h"
@@ -398,30 +399,19 @@ TEST(TextureRender, TexturedFramesAreBitIdenticalAcrossThreadsTilesAndIsa) {
   const TestTexture kd = noise(32, 32, 11);
   const TestTexture ks = checker(4, 4, glm::vec3(1.0f), glm::vec3(0.2f));
   const Scene scene = su.scene(&kd, &ks, true);
-  const KernelIsa saved = kernel_isa();
   for (const ModeCase& mc : kModes)
     for (TwoSided two : {TwoSided::off, TwoSided::on}) {
       SCOPED_TRACE(std::string(mc.name) + " two-sided " + two_sided_name(two));
       RenderSettings rs = settings(mc.shading);
       rs.two_sided = two;
+      const KernelIsa saved = kernel_isa();
       set_kernel_isa(KernelIsa::baseline);
       const Frame ref = render(scene, rs);
-      for (KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
-        if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa())) {
-          std::printf("[ SKIPPED  ] %s: this CPU has no %s\n", mc.name, kernel_isa_name(isa));
-          continue;
-        }
-        set_kernel_isa(isa);
-        for (int threads : {1, 2})
-          for (int tile : {16, 128}) {
-            rs.threads = threads, rs.tile_size = tile;
-            const Frame f = render(scene, rs);
-            EXPECT_EQ(0, std::memcmp(f.color.data(), ref.color.data(), ref.color.size() * sizeof(ref.color[0])))
-                << kernel_isa_name(isa) << " threads " << threads << " tile " << tile;
-          }
-      }
+      set_kernel_isa(saved);
+      shadelab::testing::for_each_frame_variant(scene, rs, mc.name, [&](const Frame& f, const std::string& where) {
+        EXPECT_EQ(0, std::memcmp(f.color.data(), ref.color.data(), ref.color.size() * sizeof(ref.color[0]))) << where;
+      });
     }
-  set_kernel_isa(saved);
 }
 
 // textures = false, a mesh without UVs, and a material without maps all give

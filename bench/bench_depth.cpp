@@ -23,14 +23,8 @@
 #include <string>
 #include <vector>
 
-#if __has_include(<valgrind/callgrind.h>)
-#include <valgrind/callgrind.h>
-#else
-#define CALLGRIND_START_INSTRUMENTATION
-#define CALLGRIND_STOP_INSTRUMENTATION
-#endif
-
 #include "bench_scene.h"
+#include "callgrind_toggle.h"
 #include "gl_reference.h"
 #include "pipeline/build_info.h"
 #include "shadelab/render.h"

@@ -235,9 +235,10 @@ TEST_F(CliFlags, EveryScenePathSubcommandHoldsEveryLimitAsRender) {
     const std::vector<HelpOption> options = help_options({sub});
     if (!has_flag(options, "--scene")) continue;
     ++scene_commands;
-    for (const shadelab::cli::FlagGroup& group : shadelab::cli::flag_groups())
-      if (group.name == "limits")
-        for (const std::string& flag : group.flags) EXPECT_TRUE(has_flag(options, flag)) << sub << " lacks " << flag;
+    for (const shadelab::cli::FlagGroup& group : shadelab::cli::flag_groups()) {
+      if (group.name != "limits") continue;
+      for (const std::string& flag : group.flags) EXPECT_TRUE(has_flag(options, flag)) << sub << " lacks " << flag;
+    }
     for (const Case& c : cases) {
       std::vector<std::string> args = base_args(sub, options);
       args.insert(args.end(), c.args.begin(), c.args.end());

@@ -386,11 +386,15 @@ TEST_F(ObjLoaderMtl, TextureMapsWarnAndFallBackToTheColors) {
   EXPECT_TRUE(has_warning(r, "material 'gone': map_Kd 'missing.png': ")) << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "missing.png: No such file or directory; using Kd")) << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "material 'gone': map_Ks 'spec.png': ")) << all_warnings(r);
-  EXPECT_TRUE(has_warning(r, "outside the model's folder; not read; opaque")) << all_warnings(r);
+  // map_d is not read at all (cut-outs are not rendered): the warning says
+  // so before any path rule is applied.
+  EXPECT_TRUE(has_warning(r, "material 'out': map_d '../outside.png': cut-outs are not supported, the file is not read; "
+                             "the material is opaque"))
+      << all_warnings(r);
   EXPECT_TRUE(has_warning(r, "map_Kd '/etc/passwd': absolute paths are not followed")) << all_warnings(r);
   ASSERT_GE(r.mesh.materials.size(), 3u);
   expect_vec_near(r.mesh.materials[0].kd, {1, 0, 0});  // the color, unchanged
-  for (const auto& m : r.mesh.materials) EXPECT_FALSE(m.map_kd || m.map_ks || m.map_d) << m.name;
+  for (const auto& m : r.mesh.materials) EXPECT_FALSE(m.map_kd || m.map_ks) << m.name;
 }
 
 // A w x h PNG whose texel (i, j) (j = 0 the bottom row) is (i/255, j/255, k/255).
@@ -410,7 +414,7 @@ const char* kTexturedQuads =
     "usemtl a\nf 1/1 2/2 3/3 4/4\nusemtl b\nf 2/5 5/2 6/3 3/3\n";
 
 TEST_F(ObjLoaderMtl, TextureMapsLoadIntoTheMaterialOncePerFile) {
-  dir.write("m.mtl", "newmtl a\nKd 1 0 0\nmap_Kd tex.png\nmap_d tex.png\nnewmtl b\nKd 0 1 0\nmap_Kd ./tex.png\nmap_Ks spec.png\n");
+  dir.write("m.mtl", "newmtl a\nKd 1 0 0\nmap_Kd tex.png\nmap_Ks tex.png\nnewmtl b\nKd 0 1 0\nmap_Kd ./tex.png\nmap_Ks spec.png\n");
   write_texture_png(dir.path("tex.png"), 4, 2);
   write_texture_png(dir.path("spec.png"), 2, 2, 7);
   const ObjLoadResult r = load_obj(dir.write("m.obj", kTexturedQuads), raw_mtl());
@@ -418,9 +422,8 @@ TEST_F(ObjLoaderMtl, TextureMapsLoadIntoTheMaterialOncePerFile) {
   ASSERT_EQ(r.mesh.materials.size(), 2u);
   const auto& a = r.mesh.materials[0];
   const auto& b = r.mesh.materials[1];
-  ASSERT_TRUE(a.map_kd && a.map_d && b.map_kd && b.map_ks);
-  EXPECT_FALSE(a.map_ks);
-  EXPECT_EQ(a.map_kd.get(), a.map_d.get());  // one file, one texture, shared
+  ASSERT_TRUE(a.map_kd && a.map_ks && b.map_kd && b.map_ks);
+  EXPECT_EQ(a.map_kd.get(), a.map_ks.get());  // one file, one texture, shared
   EXPECT_EQ(a.map_kd.get(), b.map_kd.get());
   ASSERT_EQ(a.map_kd->levels[0].width, 4);
   ASSERT_EQ(a.map_kd->levels[0].height, 2);
@@ -441,13 +444,17 @@ TEST_F(ObjLoaderMtl, TexCoordsSplitVerticesByCorner) {
   std::set<std::pair<float, float>> at_x1y0;
   for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v) {
     if (r.mesh.positions[v] == glm::vec3(1, 0, 0)) at_x1y0.insert({r.mesh.uvs[v].x, r.mesh.uvs[v].y});
-    if (r.mesh.positions[v] == glm::vec3(2, 1, 0)) EXPECT_EQ(r.mesh.uvs[v], glm::vec2(1, 1));
+    if (r.mesh.positions[v] == glm::vec3(2, 1, 0)) {
+      EXPECT_EQ(r.mesh.uvs[v], glm::vec2(1, 1));
+    }
   }
   EXPECT_EQ(at_x1y0, (std::set<std::pair<float, float>>{{1.0f, 0.0f}, {0.5f, 0.25f}}));
   // Every triangle corner carries the vt its face named.
   for (const auto& t : r.mesh.triangles)
     for (int k = 0; k < 3; ++k)
-      if (r.mesh.positions[t[k]] == glm::vec3(0, 1, 0)) EXPECT_EQ(r.mesh.uvs[t[k]], glm::vec2(0, 1));
+      if (r.mesh.positions[t[k]] == glm::vec3(0, 1, 0)) {
+        EXPECT_EQ(r.mesh.uvs[t[k]], glm::vec2(0, 1));
+      }
 }
 
 TEST_F(ObjLoaderFixture, NoTexCoordsLeaveUvsEmptyAndSplitsUnchanged) {
@@ -460,7 +467,9 @@ TEST_F(ObjLoaderFixture, NoTexCoordsLeaveUvsEmptyAndSplitsUnchanged) {
   EXPECT_EQ(partial.mesh.vertex_count(), 6u);  // 1 and 3 with and without a vt
   EXPECT_TRUE(partial.warnings.empty()) << all_warnings(partial);  // no texture needs them
   for (std::size_t v = 0; v < partial.mesh.vertex_count(); ++v)
-    if (partial.mesh.positions[v] == glm::vec3(0, 1, 0)) EXPECT_EQ(partial.mesh.uvs[v], glm::vec2(0, 0));
+    if (partial.mesh.positions[v] == glm::vec3(0, 1, 0)) {
+      EXPECT_EQ(partial.mesh.uvs[v], glm::vec2(0, 0));
+    }
 }
 
 TEST_F(ObjLoaderMtl, TexturedCornersWithoutTexCoordsWarn) {

@@ -36,10 +36,11 @@ struct Material {
   float shininess = 32.0f;  // m: specular exponent (large m = small, sharp highlight)
   std::string name;         // from the MTL file, for messages
   std::vector<MaterialParam> params;  // the illumination model's own parameters
-  // Texture maps (MTL map_Kd, map_Ks, map_d), null = none. map_kd scales the
+  // Texture maps (MTL map_Kd, map_Ks), null = none. map_kd scales the
   // ambient and diffuse parts (T * (k_a I_a + sum I_j k_d f_d)), map_ks the
-  // specular part, map_d is a cut-out (alpha < 0.5 discards the fragment).
-  std::shared_ptr<const Texture> map_kd, map_ks, map_d;
+  // specular part. (map_d cut-outs are not rendered, so not loaded: the
+  // loader warns that the material is opaque.)
+  std::shared_ptr<const Texture> map_kd, map_ks;
 };
 
 // Optional per-field overrides (from the CLI or a scene file) applied on top of

@@ -21,7 +21,7 @@ struct ObjLoadOptions {
   // (degrees); <= 0 or >= 180 disables creases. Only used when the file has
   // no normals.
   float crease_angle_deg = 0.0f;
-  // Load MTL texture maps (map_Kd, map_Ks, map_d) into the materials; false
+  // Load MTL texture maps (map_Kd, map_Ks) into the materials; false
   // (--no-textures) does not read them at all.
   bool textures = true;
 };

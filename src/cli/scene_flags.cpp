@@ -50,7 +50,7 @@ void add_scene_flags(CLI::App& cmd, SceneFlags& f, const SceneFlagHelp& help) {
   cmd.add_option("--mtl", f.mtl, "policy (default: MTL values shown as viewers show them) | raw (Ka, Kd, Ks, Ns literally; docs/scene-format.md)");
   cmd.add_option("--crease-angle", f.crease, "OBJ without normals: split smooth normals where faces meet above this angle (degrees)");
   cmd.add_flag("--no-textures", f.no_textures,
-               "ignore MTL texture maps (map_Kd, map_Ks, map_d): the files are not read, materials use their colors");
+               "ignore MTL texture maps (map_Kd, map_Ks): the files are not read, materials use their colors");
   cmd.add_option("--interpolation", f.interpolation, "perspective (default) | affine (teaching: screen-space)");
   cmd.add_flag("--no-renormalize", f.no_renormalize, "teaching: Phong without renormalizing the interpolated normal");
 }

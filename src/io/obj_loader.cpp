@@ -789,7 +789,7 @@ class SafeMtlReader : public tinyobj::MaterialReader {
     return true;
   }
 
-  // Each map_Kd / map_Ks / map_d is resolved next to the MTL with the rules
+  // Each map_Kd / map_Ks is resolved next to the MTL with the rules
   // of mtllib (no absolute paths, nothing outside the model's folder, also
   // through symlinks, regular files only) and loaded into the material; one
   // that cannot be read is a warning naming the file, and the material keeps
@@ -803,8 +803,13 @@ class SafeMtlReader : public tinyobj::MaterialReader {
       std::shared_ptr<const Texture>* slot;
       const char* fallback;
     } maps[] = {{"map_Kd", &tm.diffuse_texname, &material.map_kd, "; using Kd"},
-                {"map_Ks", &tm.specular_texname, &material.map_ks, "; using Ks"},
-                {"map_d", &tm.alpha_texname, &material.map_d, "; opaque"}};
+                {"map_Ks", &tm.specular_texname, &material.map_ks, "; using Ks"}};
+    // A cut-out needs the fragment's alpha in the rasterizer's depth test,
+    // which interpolates nothing (docs/pipeline.md): the file is not read,
+    // rather than read and never used.
+    if (!tm.alpha_texname.empty())
+      warnings_.add(at(mtl_path, 0) + "material '" + material.name + "': map_d '" + tm.alpha_texname +
+                    "': cut-outs are not supported, the file is not read; the material is opaque");
     for (const auto& map : maps) {
       if (map.name->empty()) continue;
       const std::string where = at(mtl_path, 0) + "material '" + material.name + "': " + map.key + " '" + *map.name + "': ";
@@ -1347,8 +1352,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
   // placed, so it is not applied (and says so once per map).
   if (mesh.uvs.empty()) {
     for (Material& m : materials) {
-      for (auto [key, slot, fallback] : {std::tuple{"map_Kd", &m.map_kd, "Kd"}, std::tuple{"map_Ks", &m.map_ks, "Ks"},
-                                         std::tuple{"map_d", &m.map_d, "opaque"}}) {
+      for (auto [key, slot, fallback] : {std::tuple{"map_Kd", &m.map_kd, "Kd"}, std::tuple{"map_Ks", &m.map_ks, "Ks"}}) {
         if (!*slot) continue;
         warnings.add(path + ": material '" + m.name + "': " + key + " '" + (*slot)->name +
                      "' is not applied: the model has no texture coordinates (vt lines); using " + fallback);
@@ -1360,7 +1364,7 @@ ObjLoadResult load_obj(const std::string& path, const ObjLoadOptions& options) {
     // a textured material's are worth a word.
     for (std::size_t i = 0; i < materials.size(); ++i) {
       const Material& m = materials[i];
-      if ((m.map_kd || m.map_ks || m.map_d) && corners_without_uv[i] > 0)
+      if ((m.map_kd || m.map_ks) && corners_without_uv[i] > 0)
         warnings.add(path + ": material '" + m.name + "' has a texture map, but " + with_commas(corners_without_uv[i]) +
                      " of its face corners have no texture coordinate (vt); they use (0, 0)");
     }

@@ -70,7 +70,7 @@ inline void check_mesh(const Mesh& m) {
       for (int k = 0; k < 3; ++k)
         if (!(c[k] >= 0.0f && c[k] <= 1e3f)) fail("material coefficient outside [0, 1e3]", -1, c[k]);
     if (!(mat.shininess >= 0.0f && mat.shininess <= 1e4f)) fail("shininess outside [0, 1e4]", -1, mat.shininess);
-    for (const auto* t : {mat.map_kd.get(), mat.map_ks.get(), mat.map_d.get()}) {
+    for (const auto* t : {mat.map_kd.get(), mat.map_ks.get()}) {
       if (!t) continue;
       if (m.uvs.empty()) fail("a texture map on a mesh without texture coordinates");
       if (t->levels.empty() || t->levels.back().width != 1 || t->levels.back().height != 1) fail("texture without its mip chain");

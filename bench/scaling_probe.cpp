@@ -5,6 +5,11 @@
 //
 //   scaling_probe            (about 15 s)
 //
+//   clock       the core clock while running: a chain of dependent integer
+//               adds, one cycle each on every x86 core, so adds / second is
+//               cycles / second (the VM's /proc/cpuinfo shows the base clock,
+//               not the boost clock the cost model in docs/performance.md
+//               needs)
 //   alu chain   dependent integer multiply-adds (latency-bound, like setup's
 //               scalar integer code)
 //   fp lanes    independent float vector multiply-adds (throughput-bound, like
@@ -29,6 +34,21 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// 16 dependent adds an iteration: the loop's own increment and branch run
+// beside them on other ALUs, so an iteration takes 16 cycles.
+std::uint64_t add_chain(std::uint64_t iterations) {
+  std::uint64_t x = 0;
+  for (std::uint64_t i = 0; i < iterations; ++i) {
+    asm volatile(
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+        "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0"
+        : "+r"(x));
+  }
+  return x;
+}
 
 std::uint64_t alu_chain(std::uint64_t n, std::uint64_t seed) {
   std::uint64_t x = seed;
@@ -95,6 +115,14 @@ void report(const char* name, double t1, double t2) {
 int main() {
   std::printf("scaling_probe: %d hardware threads; each row: the same work per thread, run by 1 and by 2 threads\n",
               omp_get_num_procs());
+  {
+    const std::uint64_t n = 100'000'000;  // 1.6 G cycles: about 0.5 s
+    const auto body = [&](int) { g_sink = add_chain(n); };
+    const double t1 = run(1, body), t2 = run(2, body);
+    report("clock", t1, t2);
+    std::printf("%-14s %.2f GHz with 1 thread running, %.2f GHz with 2\n", "", 16.0 * static_cast<double>(n) / (t1 * 1e6),
+                16.0 * static_cast<double>(n) / (t2 * 1e6));
+  }
   {
     const std::uint64_t n = 200'000'000;
     const auto body = [&](int t) { g_sink = alu_chain(n, static_cast<std::uint64_t>(t) + 1); };

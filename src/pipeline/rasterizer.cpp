@@ -102,6 +102,39 @@ template <class V, class T>
   std::memcpy(p, &v, sizeof v);
 }
 
+// A piece's three edges at once, edge k in lane k of four (lane 3 is not
+// used): dE_k/dx and dE_k/dy per pixel, the fill-rule bias (0, or -1 where
+// edge k is not top-left) and E_k at the center of the box's first pixel,
+// bias included. The same wrapping 32-bit operations per edge as
+// edge_at_box and the scalar steps, so the same values; a handful of vector
+// operations instead of ~150 scalar ones a piece.
+struct PieceEdges {
+  typedef std::uint32_t U4 __attribute__((vector_size(16)));
+  U4 sx, sy, bias, box;
+};
+[[gnu::always_inline]] inline PieceEdges piece_edges(const TriSetup& t) {
+  using U4 = PieceEdges::U4;
+  static_assert(offsetof(TriSetup, X) + 4 * sizeof(std::uint32_t) <= sizeof(TriSetup) &&
+                offsetof(TriSetup, Y) + 4 * sizeof(std::uint32_t) <= sizeof(TriSetup));
+  U4 X, Y;
+  std::memcpy(&X, t.X, sizeof X);  // X[0..2], then Y[0] (lane 3, unused)
+  std::memcpy(&Y, t.Y, sizeof Y);  // Y[0..2], then x0, y0 (lane 3, unused)
+  // lane k: vertices k1 = k + 1 and k2 = k + 2 (mod 3)
+  const U4 X1 = __builtin_shufflevector(X, X, 1, 2, 0, 3), X2 = __builtin_shufflevector(X, X, 2, 0, 1, 3);
+  const U4 Y1 = __builtin_shufflevector(Y, Y, 1, 2, 0, 3), Y2 = __builtin_shufflevector(Y, Y, 2, 0, 1, 3);
+  const U4 dx = X2 - X1, dy = Y2 - Y1;
+  const std::uint32_t sub = static_cast<std::uint32_t>(kSubpixel);
+  PieceEdges p;
+  p.sx = (Y1 - Y2) * sub;
+  p.sy = dx * sub;
+  const U4 tl_bit = {1u, 2u, 4u, 8u};
+  p.bias = (U4)((tl_bit & static_cast<std::uint32_t>(t.top_left)) == 0u);  // -1 where not top-left
+  const std::uint32_t px = static_cast<std::uint32_t>(t.x0) * sub + kHalfPixel;
+  const std::uint32_t py = static_cast<std::uint32_t>(t.y0) * sub + kHalfPixel;
+  p.box = dx * (py - Y1) - dy * (px - X1) + p.bias;
+  return p;
+}
+
 // The depth test of one lane group, shared by both lane loops: LESS against
 // the tile's depth, then, where a lane passes, the depth, the piece id and
 // the barycentric numerators (E_k / w_k, or E_k for affine interpolation);
@@ -164,15 +197,10 @@ template <int L, bool Persp, bool SkipHidden = false, bool AllPass = false>
   using F = typename Lanes<L>::F;
   using I = typename Lanes<L>::I;
   using U = typename Lanes<L>::U;
-  std::uint32_t sx[3], sy[3], row[3], bias[3];
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dx
-    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);  // dE/dy
-    bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;                                            // -1
-    row[k] = edge_at_box(t, k) + static_cast<std::uint32_t>(s.px0 - t.x0) * sx[k] +
-             static_cast<std::uint32_t>(s.py0 - t.y0) * sy[k];
-  }
+  const PieceEdges pe = piece_edges(t);
+  const PieceEdges::U4 row = pe.box + static_cast<std::uint32_t>(s.px0 - t.x0) * pe.sx +
+                             static_cast<std::uint32_t>(s.py0 - t.y0) * pe.sy;  // E_k at the span's first center
+  const PieceEdges::U4 sx = pe.sx, sy = pe.sy, bias = pe.bias;
   const I lane_index = Lanes<L>::index;
   const U lane_u = (U)lane_index;
   const U lane0 = lane_u * sx[0], lane1 = lane_u * sx[1], lane2 = lane_u * sx[2];
@@ -244,32 +272,24 @@ std::uint64_t raster_narrow_count(const TriSetup& t, TileBuffers& tile, std::uin
 // same edge values, depth and weights as raster_narrow, one center at a time.
 template <bool Persp>
 [[gnu::always_inline]] inline std::uint64_t raster_micro(const TriSetup& t, TileBuffers& tile, std::uint32_t id) {
-  std::uint32_t sx[3], sy[3], bias[3];
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-    sx[k] = static_cast<std::uint32_t>(t.Y[k1] - t.Y[k2]) * static_cast<std::uint32_t>(kSubpixel);
-    sy[k] = static_cast<std::uint32_t>(t.X[k2] - t.X[k1]) * static_cast<std::uint32_t>(kSubpixel);
-    bias[k] = ((t.top_left >> k) & 1u) ? 0u : 0xffffffffu;
-  }
-  const std::uint32_t box_e0 = edge_at_box(t, 0), box_e1 = edge_at_box(t, 1), box_e2 = edge_at_box(t, 2);
+  using U4 = PieceEdges::U4;
+  typedef std::int32_t I4 __attribute__((vector_size(16)));
+  typedef float F4 __attribute__((vector_size(16)));
+  const PieceEdges pe = piece_edges(t);
   std::uint64_t fragments = 0;
   for (unsigned m = t.micro; m != 0; m &= m - 1) {
     const unsigned bit = static_cast<unsigned>(__builtin_ctz(m));
     const int i = static_cast<int>(bit & 1u), j = static_cast<int>(bit >> 1);
     const int x = t.x0 + i, y = t.y0 + j;
     if (x < tile.x0 || x >= tile.x0 + tile.w || y < tile.y0 || y >= tile.y0 + tile.h) continue;
-    const std::uint32_t ui = static_cast<std::uint32_t>(i), uj = static_cast<std::uint32_t>(j);
-    const std::uint32_t e0 = box_e0 + ui * sx[0] + uj * sy[0];
-    const std::uint32_t e1 = box_e1 + ui * sx[1] + uj * sy[1];
-    const std::uint32_t e2 = box_e2 + ui * sx[2] + uj * sy[2];
-    const float f0 = static_cast<float>(static_cast<std::int32_t>(e0 - bias[0]));
-    const float f1 = static_cast<float>(static_cast<std::int32_t>(e1 - bias[1]));
-    const float f2 = static_cast<float>(static_cast<std::int32_t>(e2 - bias[2]));
-    const float z = t.z0 + f1 * t.dz1 + f2 * t.dz2;
+    // E_k at center (x0 + i, y0 + j), i, j in {0, 1}: box + i sx + j sy
+    const U4 e = pe.box + (pe.sx & (0u - static_cast<std::uint32_t>(i))) + (pe.sy & (0u - static_cast<std::uint32_t>(j)));
+    const F4 f = __builtin_convertvector((I4)(e - pe.bias), F4);  // unbiased, as the lane loop
+    const float z = t.z0 + f[1] * t.dz1 + f[2] * t.dz2;
     const std::size_t idx = static_cast<std::size_t>(y - tile.y0) * static_cast<std::size_t>(tile.w) +
                             static_cast<std::size_t>(x - tile.x0);
     ++tile.tested;
-    fragments += depth_test(t, tile, idx, id, z, f0, f1, f2, Persp);
+    fragments += depth_test(t, tile, idx, id, z, f[0], f[1], f[2], Persp);
   }
   return fragments;
 }

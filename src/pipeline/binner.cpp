@@ -19,27 +19,32 @@ bool misses_rect(const TriSetup& t, int px0, int py0, int px1, int py1) {
   return false;
 }
 
-}  // namespace
-
-void bin_chunk(const SetupChunk& chunk, const TileGrid& g, TileBins& out) {
-  const std::size_t tiles = static_cast<std::size_t>(g.count());
-  out.offsets.assign(tiles + 1, 0);
-  out.tile_of_item.clear();
-  out.unsorted.clear();
+// The tile of each piece (appended per tile for the few that span several),
+// then a counting sort by tile. TileOf maps a pixel coordinate to its tile
+// column or row (a shift for power-of-two tiles).
+template <class TileOf>
+[[gnu::always_inline]] inline void bin_pieces(const SetupChunk& chunk, const TileGrid& g, TileBins& out, TileOf tile_of) {
   std::uint32_t* counts = out.offsets.data() + 1;
-  // Tile of a pixel coordinate: a shift for power-of-two tiles.
-  const bool pow2 = (g.tile & (g.tile - 1)) == 0;
-  int shift = 0;
-  while ((1 << shift) < g.tile) ++shift;
-  const auto tile_of = [&](int p) { return pow2 ? p >> shift : p / g.tile; };
   const std::uint32_t n = static_cast<std::uint32_t>(chunk.tris.size());
+  // One entry a piece is the common case (a piece within one tile); entries
+  // are written through pointers (no push_back per piece), and the arrays
+  // grow only for pieces spanning several tiles.
+  if (out.tile_of_item.size() < n) {
+    out.tile_of_item.resize(n);
+    out.unsorted.resize(n);
+  }
+  std::uint32_t* tile_of_item = out.tile_of_item.data();
+  std::uint32_t* unsorted = out.unsorted.data();
+  std::size_t room = out.tile_of_item.size(), m = 0;
+  const TriSetup* tris = chunk.tris.data();
   for (std::uint32_t i = 0; i < n; ++i) {
-    const TriSetup& t = chunk.tris[i];
+    const TriSetup& t = tris[i];
     const int tx0 = tile_of(t.x0), tx1 = tile_of(t.x1), ty0 = tile_of(t.y0), ty1 = tile_of(t.y1);
-    if (tx0 == tx1 && ty0 == ty1) {  // the common case: one tile
+    if (tx0 == tx1 && ty0 == ty1) [[likely]] {  // the common case: one tile
       const std::uint32_t tile = static_cast<std::uint32_t>(ty0 * g.tiles_x + tx0);
-      out.tile_of_item.push_back(tile);
-      out.unsorted.push_back(i);
+      tile_of_item[m] = tile;
+      unsorted[m] = i;
+      ++m;
       ++counts[tile];
       continue;
     }
@@ -48,19 +53,42 @@ void bin_chunk(const SetupChunk& chunk, const TileGrid& g, TileBins& out) {
         const int px0 = std::max<int>(tx * g.tile, t.x0), px1 = std::min<int>(tx * g.tile + g.tile - 1, t.x1);
         const int py0 = std::max<int>(ty * g.tile, t.y0), py1 = std::min<int>(ty * g.tile + g.tile - 1, t.y1);
         if (misses_rect(t, px0, py0, px1, py1)) continue;
+        if (m + (n - i) >= room) {  // keep room for one entry of every piece still to come
+          room = 2 * room + 64;
+          out.tile_of_item.resize(room);
+          out.unsorted.resize(room);
+          tile_of_item = out.tile_of_item.data();
+          unsorted = out.unsorted.data();
+        }
         const std::uint32_t tile = static_cast<std::uint32_t>(ty * g.tiles_x + tx);
-        out.tile_of_item.push_back(tile);
-        out.unsorted.push_back(i);
+        tile_of_item[m] = tile;
+        unsorted[m] = i;
+        ++m;
         ++counts[tile];
       }
   }
+  const std::size_t tiles = static_cast<std::size_t>(g.count());
   for (std::size_t k = 1; k <= tiles; ++k) out.offsets[k] += out.offsets[k - 1];
   // Counting sort by tile; stable, so each tile keeps the input order.
-  out.items.resize(out.unsorted.size());
+  out.items.resize(m);
   std::vector<std::uint32_t>& cursor = out.cursor;
   cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
-  const std::size_t m = out.unsorted.size();
-  for (std::size_t k = 0; k < m; ++k) out.items[cursor[out.tile_of_item[k]]++] = out.unsorted[k];
+  std::uint32_t* __restrict items = out.items.data();
+  std::uint32_t* __restrict cur = cursor.data();
+  for (std::size_t k = 0; k < m; ++k) items[cur[tile_of_item[k]]++] = unsorted[k];
+}
+
+}  // namespace
+
+void bin_chunk(const SetupChunk& chunk, const TileGrid& g, TileBins& out) {
+  out.offsets.assign(static_cast<std::size_t>(g.count()) + 1, 0);
+  if ((g.tile & (g.tile - 1)) == 0) {
+    int shift = 0;
+    while ((1 << shift) < g.tile) ++shift;
+    bin_pieces(chunk, g, out, [shift](int p) { return p >> shift; });
+  } else {
+    bin_pieces(chunk, g, out, [tile = g.tile](int p) { return p / tile; });
+  }
 }
 
 }  // namespace shadelab

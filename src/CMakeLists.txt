@@ -157,6 +157,7 @@ add_library(shadelab_serve STATIC
   serve/http_server.cpp
   serve/png_fast.cpp
   serve/multipart_form.cpp
+  serve/reuse_freed_memory.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 )
 target_include_directories(shadelab_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -714,6 +715,46 @@ TEST(ServeProcess, SigtermAndSigintStopTheServerCleanly) {
     EXPECT_NE(child.read_err().find("stopped"), std::string::npos);
     EXPECT_FALSE(httplib::Client("127.0.0.1", child.port()).Get("/api/models")) << "still answering after the signal";
   }
+}
+
+// The server keeps what a request frees for the next (reuse_freed_memory.h):
+// once warm, a state's buffers are the last state's pages, not fresh ones.
+// Two states in turn (a slider moved back and forth), so the frames come
+// from the cache, which then does not grow, and what a state allocates
+// (diffs, heatmaps, the panels' bytes, the answer) is all freed before the
+// next: 0 page faults a state measured, about 430 with glibc's defaults.
+TEST(ServeProcess, AStateReusesTheMemoryOfTheOneBefore) {
+  Child child({"serve", "--port", "0", "--threads", "2"});
+  ASSERT_GT(child.pid, 0);
+  ASSERT_GT(child.port(), 0) << child.first_line;
+  httplib::Client c("127.0.0.1", child.port());
+  c.set_read_timeout(60, 0);
+  c.set_keep_alive(true);  // as the page: one connection
+  auto minor_faults = [&] {
+    std::ifstream stat("/proc/" + std::to_string(child.pid) + "/stat");
+    const std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    std::istringstream fields(text.substr(text.rfind(')') + 2));
+    std::string f;
+    for (int field = 3; field <= 10; ++field) fields >> f;  // field 10: minflt
+    return std::stoll(f);
+  };
+  auto state = [&](int shininess) {
+    json j = json::parse(scene_body("flat", R"(, "shape": "sphere:0,0,0,1", "level": 16, "panels": [{"mode": "flat"},
+        {"mode": "gouraud"}, {"mode": "phong"}, {"output": "exact"}, {"mode": "flat", "output": "heatmap"},
+        {"mode": "gouraud", "output": "heatmap"}, {"mode": "phong", "output": "heatmap"}])", shininess));
+    j["image"] = {{"width", 240}, {"height", 180}};
+    const auto r = c.Post("/api/panels", j.dump(), "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+  };
+  for (int i = 0; i < 4; ++i) state(10 + i % 2);  // warm: the first states allocate
+  const long long before = minor_faults();
+  constexpr int kStates = 6;
+  for (int i = 0; i < kStates; ++i) state(10 + i % 2);
+  const long long per_state = (minor_faults() - before) / kStates;
+  EXPECT_LT(per_state, 50) << "page faults per state: the server touches fresh memory for each one";
+  kill(child.pid, SIGTERM);
+  EXPECT_EQ(child.wait_exit(20), 0);
 }
 
 TEST(ServeProcess, AnotherHostOnlyWhenAskedAndWithAWarning) {

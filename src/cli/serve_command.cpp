@@ -18,6 +18,7 @@
 #include "serve/http_server.h"
 #include "serve/model_dir.h"
 #include "serve/render_queue.h"
+#include "serve/reuse_freed_memory.h"
 #include "shadelab/error.h"
 
 namespace shadelab::cli {
@@ -32,6 +33,7 @@ struct ServeArgs {
 };
 
 int run(const ServeArgs& a) {
+  serve::reuse_freed_memory();  // before the first thread
   const int threads = a.threads.parse();
   serve::ServeLimits limits;
   apply_limit_flags(a.limits, limits.scene);

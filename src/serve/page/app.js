@@ -177,11 +177,15 @@ async function update() {
   inFlight = true;
   stale = false;
   const s = structuredClone(state), t0 = inputTime;
-  history.replaceState(null, "", "#" + encodeState(s));
-  updateCommand(s);
   try {
     const timing = { input: t0 };
-    const results = await renderPanels(panelsFor(s), timing);
+    const pending = renderPanels(panelsFor(s), timing);
+    // The URL and the command box follow once the request is on its way:
+    // replaceState takes milliseconds (up to 20 seen), which then overlap
+    // the server's work instead of delaying the request.
+    history.replaceState(null, "", "#" + encodeState(s));
+    updateCommand(s);
+    const results = await pending;
     const urls = results.map((r) => URL.createObjectURL(r.blob));
     const imgs = urls.map((u) => Object.assign(new Image(), { src: u }));
     await Promise.all(imgs.map((i) => i.decode()));

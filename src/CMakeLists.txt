@@ -155,7 +155,7 @@ add_library(shadelab_serve STATIC
   serve/render_request.cpp
   serve/api.cpp
   serve/http_server.cpp
-  serve/rgba8.cpp
+  serve/png_fast.cpp
   serve/multipart_form.cpp
   serve/reuse_freed_memory.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp

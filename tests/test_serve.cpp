@@ -25,6 +25,7 @@
 #include "serve/json_members.h"
 #include "serve/model_dir.h"
 #include "serve/page_assets.h"
+#include "serve/png_fast.h"
 #include "serve/render_queue.h"
 #include "serve/render_request.h"
 #include "shadelab/illumination.h"
@@ -396,8 +397,8 @@ std::string panel_body(json scene, const json& panel) {
 }  // namespace
 
 // Every panel of a batch is the /api/render of its own body: the same pixels
-// (the batch's as 8-bit RGBA, the render's as a PNG) and the same numbers in
-// its headers; its size, range and part as the answer's first part says.
+// (the batch's PNGs come from encode_png_fast, so the bytes differ) and the
+// same numbers in its headers.
 TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
   const std::vector<json> batches = {
       json::parse(scene_body("flat", R"(, "shape": "sphere:0,0,0,1", "level": 10, "panels": [{"mode": "flat"},
@@ -422,7 +423,7 @@ TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
       ASSERT_EQ(parts.size(), batch["panels"].size() + 1);
       const json meta = json::parse(parts["panels"])["panels"];
       ASSERT_EQ(meta.size(), batch["panels"].size());
-      // "bytes": where each panel's pixels lie, counted from the end of the part "panels".
+      // "bytes": where each PNG lies, counted from the end of the part "panels".
       const std::string boundary = r->get_header_value("Content-Type").substr(r->get_header_value("Content-Type").find('=') + 1);
       const std::size_t meta_end = r->body.find("\r\n--" + boundary, r->body.find("\r\n\r\n"));
       for (std::size_t i = 0; i < meta.size(); ++i) {
@@ -435,21 +436,11 @@ TEST_F(Serve, PanelsAreTheRendersOfEachPanelsBody) {
         ASSERT_TRUE(one);
         ASSERT_EQ(one->status, 200) << body << " -> " << one->body;
         const std::string tag = std::to_string(cache) + "-" + std::to_string(k) + "-" + std::to_string(i);
+        const shadelab::Image mine = decode_png(parts["panel" + std::to_string(i)], dir / ("batch" + tag + ".png"));
         const shadelab::Image ref = decode_png(one->body, dir / ("one" + tag + ".png"));
-        ASSERT_EQ(meta[i]["width"], ref.width) << body;
-        ASSERT_EQ(meta[i]["height"], ref.height) << body;
-        const std::string name = "panel" + std::to_string(i);
-        EXPECT_NE(r->body.find("name=\"" + name + "\"; filename=\"" + name + ".rgba\"\r\nContent-Type: application/octet-stream\r\n\r\n"),
-                  std::string::npos) << name << "'s part head";
-        const std::string& rgba = parts[name];
-        ASSERT_EQ(rgba.size(), ref.rgb.size() * 4) << "panel " << i << ": not width x height x 4 bytes";
-        std::size_t differing = 0;
-        for (std::size_t px = 0; px < ref.rgb.size(); ++px) {
-          for (int ch = 0; ch < 3; ++ch)
-            differing += static_cast<unsigned char>(rgba[px * 4 + ch]) != shadelab::to_byte(ref.rgb[px][ch]);
-          differing += static_cast<unsigned char>(rgba[px * 4 + 3]) != 255;
-        }
-        EXPECT_EQ(differing, 0u) << "panel " << i << " is not the render of " << body;
+        ASSERT_EQ(mine.width, ref.width) << body;
+        ASSERT_EQ(mine.height, ref.height) << body;
+        EXPECT_TRUE(mine.rgb == ref.rgb) << "panel " << i << " is not the render of " << body;
         for (const auto& [key, value] : meta[i]["headers"].items()) {
           if (key == "X-Shadelab-Ms") continue;  // the render's time: the same frame, but timed when it was made
           EXPECT_EQ(value, one->get_header_value(key)) << key << " of " << body;

@@ -17,7 +17,7 @@
 #include "serve/frame_cache.h"
 #include "serve/http_error.h"
 #include "serve/multipart_form.h"
-#include "serve/rgba8.h"
+#include "serve/png_fast.h"
 #include "serve/render_request.h"
 #include "shadelab/report/contact_sheet.h"
 #include "shadelab/lab/convergence.h"
@@ -195,23 +195,21 @@ void frames(PanelJob& job, FrameCache& cache, Clock::time_point deadline, Stages
 }
 
 struct PanelImage {
-  int width = 0, height = 0;
-  std::vector<unsigned char> bytes;  // as the encoder wrote them
+  std::vector<unsigned char> png;
   std::vector<std::pair<std::string, std::string>> headers;
   double heatmap_ms = 0, encode_ms = 0;
 };
 
-// encode_png (a file as `shadelab render` writes it) or encode_rgba8 (the panels' pixels).
-using Encoder = std::vector<std::uint8_t> (*)(int, int, const std::vector<glm::vec3>&);
+using PngEncoder = std::vector<std::uint8_t> (*)(int, int, const std::vector<glm::vec3>&);
 
 DiffResult diff_of(const PanelJob& job) {
   return diff_images(job.mesh->image, job.truth->image, job.mesh->coverage, job.truth->coverage);
 }
 
-// The panel's image from its frames (the heatmap drawn here), encoded,
+// The panel's image from its frames (the heatmap drawn here), PNG-encoded,
 // and its headers. `diff`: the mesh against the exact render when already
 // made (a mode's panel and its heatmap share one), else made here.
-PanelImage finish(const PanelJob& job, const DiffResult* diff, Encoder encode) {
+PanelImage finish(const PanelJob& job, const DiffResult* diff, PngEncoder encode) {
   const Prepared& p = *job.scene;
   const Scene& scene = p.rs.scene;
   PanelImage out;
@@ -233,9 +231,7 @@ PanelImage finish(const PanelJob& job, const DiffResult* diff, Encoder encode) {
   }
   out.heatmap_ms = ms_since(t0);
   t0 = Clock::now();
-  out.width = image->width;
-  out.height = image->height;
-  out.bytes = encode(image->width, image->height, image->rgb);
+  out.png = encode(image->width, image->height, image->rgb);
   out.encode_ms = ms_since(t0);
   const double ms = job.output == Output::exact ? job.truth->ms : job.mesh->ms;
   out.headers.emplace_back("X-Shadelab-Triangles", std::to_string(job.output == Output::exact ? 0 : scene.mesh.triangle_count()));
@@ -357,7 +353,7 @@ ApiReply Api::render(const std::string& body) const {
 
     ApiReply reply;
     reply.content_type = "image/png";
-    reply.body.assign(image.bytes.begin(), image.bytes.end());
+    reply.body.assign(image.png.begin(), image.png.end());
     reply.headers = std::move(image.headers);
     reply.headers.emplace_back("Server-Timing", server_timing(st));
     return reply;
@@ -378,7 +374,7 @@ ApiReply Api::panels(const std::string& body) const {
     st.parse = ms_since(t_start);
 
     // One slot for the whole state: its renders one after another (each on
-    // every render thread), then heatmaps and pixels side by side.
+    // every render thread), then heatmaps and PNGs side by side.
     auto t0 = Clock::now();
     const RenderQueue::Slot slot = queue_.acquire(deadline);
     if (!slot) throw HttpError(503, "the server is busy (render queue full); try again");
@@ -386,10 +382,10 @@ ApiReply Api::panels(const std::string& body) const {
     std::vector<PanelJob> jobs;
     for (const PanelSpec& spec : req.panels) jobs.push_back(panel_job(p, spec.mode, spec.output));
     for (PanelJob& job : jobs) frames(job, cache_, deadline, st);
-    check_budget(deadline, "the heatmaps");
+    check_budget(deadline, "the heatmaps and PNGs");
     t0 = Clock::now();
     // The diffs first, one per mesh frame (a mode's panel and its heatmap
-    // share it), then every panel's heatmap and RGBA bytes, side by side.
+    // share it), then every panel's heatmap and PNG, side by side.
     constexpr std::size_t kNone = static_cast<std::size_t>(-1);
     std::vector<std::size_t> diff_index(jobs.size(), kNone), owners;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -403,30 +399,26 @@ ApiReply Api::panels(const std::string& body) const {
     st.heatmap = ms_since(t0);
     std::vector<PanelImage> images(jobs.size());
     parallel_for(jobs.size(), threads_, [&](std::size_t i) {
-      images[i] = finish(jobs[i], diff_index[i] == kNone ? nullptr : &diffs[diff_index[i]], encode_rgba8);
+      images[i] = finish(jobs[i], diff_index[i] == kNone ? nullptr : &diffs[diff_index[i]], encode_png_fast);
     });
     st.finish = ms_since(t0);
 
-    // Part "panels": each panel's headers, size and where its pixels lie in
-    // the body ("bytes": [begin, end) from the end of this part); part
-    // "panelK": its pixels (rgba8.h).
+    // Part "panels": each panel's headers and where its PNG lies in the
+    // body ("bytes": [begin, end) from the end of this part); part "panelK": its PNG.
     std::vector<FormPart> parts(1);
     for (std::size_t i = 0; i < images.size(); ++i) {
       st.heatmap += images[i].heatmap_ms;
       st.encode += images[i].encode_ms;
       const std::string name = "panel" + std::to_string(i);
-      parts.push_back({name, name + ".rgba", "application/octet-stream",
-                       std::string_view(reinterpret_cast<const char*>(images[i].bytes.data()), images[i].bytes.size())});
+      parts.push_back({name, name + ".png", "image/png",
+                       std::string_view(reinterpret_cast<const char*>(images[i].png.data()), images[i].png.size())});
     }
     const auto ranges = ranges_after_first(parts);
     json meta = json::array();
     for (std::size_t i = 0; i < images.size(); ++i) {
       json headers = json::object();
       for (const auto& [k, v] : images[i].headers) headers[k] = v;
-      meta.push_back({{"headers", headers},
-                      {"width", images[i].width},
-                      {"height", images[i].height},
-                      {"bytes", {ranges[i].first, ranges[i].second}}});
+      meta.push_back({{"headers", headers}, {"bytes", {ranges[i].first, ranges[i].second}}});
     }
     const std::string meta_text = json{{"panels", meta}}.dump();
     parts[0] = {"panels", "", "application/json", meta_text};

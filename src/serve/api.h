@@ -1,10 +1,9 @@
 // The server's API, independent of HTTP: each call takes the request text
 // and gives the status, content type, body and headers to answer with.
 //   POST /api/render  scene JSON (+ render_request.h's keys) -> image/png
-//   POST /api/panels  the same scene + "panels": [{mode, output}, ...] ->
-//                     multipart/form-data: every panel's headers and size,
-//                     then its RGBA pixels (rgba8.h), rendered in one queue
-//                     slot: the page's whole state in one request
+//   POST /api/panels  the same scene + "panels": [{mode, output}, ...] -> JSON
+//                     of every panel's PNG (base64) and headers, rendered in
+//                     one queue slot: the page's whole state in one request
 //   GET  /api/models  the models of --models DIR, the illumination models
 //                     and their parameters, the shapes, the limits -> JSON
 // Errors are {"error": "..."} with 400 (bad parameter), 413 (over a size

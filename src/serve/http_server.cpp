@@ -13,13 +13,10 @@
 namespace shadelab::serve {
 namespace {
 
-// The body is moved, not copied (a 7-panel answer is ~5 MB).
-void send(httplib::Response& res, ApiReply&& r) {
+void send(httplib::Response& res, const ApiReply& r) {
   res.status = r.status;
   for (const auto& [k, v] : r.headers) res.set_header(k, v);
-  res.body = std::move(r.body);
-  res.headers.erase("Content-Type");  // as set_content does
-  res.set_header("Content-Type", r.content_type);
+  res.set_content(r.body, r.content_type);
 }
 
 void send_error(httplib::Response& res, int status, const std::string& message) { send(res, error_reply(status, message)); }

@@ -53,19 +53,17 @@ async function settle(page, action) {
   if (error) throw new Error("the page shows an error: " + error);
 }
 
-// In the page: the SHA-256 of an image's RGB pixels, from a panel's canvas
-// or from a decoded PNG drawn on one, so a panel (RGBA pixels from
-// /api/panels) and the API's PNG (/api/render) compare by pixels.
+// In the page: the SHA-256 of an image's decoded RGB pixels (through a
+// canvas), so a panel and the API's PNG compare by pixels whatever their
+// encoding (/api/panels sends encode_png_fast PNGs, /api/render encode_png ones).
 // (Made in the page through puppeteer, not eval: the page's CSP forbids eval.)
-const pixelHashMaker = () => async function pixelHash(source) {
-  let c = source;
-  if (!(source instanceof HTMLCanvasElement)) {
-    c = document.createElement("canvas");
-    c.width = source.naturalWidth;
-    c.height = source.naturalHeight;
-    c.getContext("2d").drawImage(source, 0, 0);
-  }
-  const px = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+const pixelHashMaker = () => async function pixelHash(img) {
+  const c = document.createElement("canvas");
+  c.width = img.naturalWidth;
+  c.height = img.naturalHeight;
+  const g = c.getContext("2d");
+  g.drawImage(img, 0, 0);
+  const px = g.getImageData(0, 0, c.width, c.height).data;
   const rgb = new Uint8Array(px.length / 4 * 3);
   for (let i = 0, j = 0; i < px.length; i += 4) { rgb[j++] = px[i]; rgb[j++] = px[i + 1]; rgb[j++] = px[i + 2]; }
   const colours = new Set();
@@ -79,10 +77,10 @@ const pixelHashMaker = () => async function pixelHash(source) {
 async function panels(page) {
   return page.evaluate(async (pixelHash) => {
     const out = [];
-    for (const canvas of document.querySelectorAll("#panels canvas")) {
-      const { hash, colours } = await pixelHash(canvas);
-      out.push({ kind: canvas.dataset.kind, mode: canvas.dataset.mode, request: JSON.parse(canvas.dataset.request),
-                 caption: canvas.nextElementSibling.textContent, hash, width: canvas.width, height: canvas.height,
+    for (const img of document.querySelectorAll("#panels img")) {
+      const { hash, colours } = await pixelHash(img);
+      out.push({ kind: img.dataset.kind, mode: img.dataset.mode, request: JSON.parse(img.dataset.request),
+                 caption: img.nextElementSibling.textContent, hash, width: img.naturalWidth, height: img.naturalHeight,
                  colours: colours.size, onlyBlackWhite: [...colours].every((v) => v === 0 || v === 0xffffff) });
     }
     return out;

@@ -2,8 +2,8 @@
 // the m slider, until every panel shows the new state (the page's own
 // stats: performance.now() at the input event to the panels shown), and
 // where that time went: the server's stages (its Server-Timing header) and
-// the browser's (request issued, first and last byte, pixels read, panels
-// drawn). Medians over the rounds.
+// the browser's (request issued, first and last byte, multipart parsed,
+// PNGs decoded, panels in the page). Medians over the rounds.
 // A benchmark, not a test: it prints numbers and asserts nothing.
 //   node latency_bench.js SHADELAB_BINARY [ROUNDS]
 "use strict";
@@ -21,19 +21,19 @@ function summary(ms) {
 
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
 // Medians of each stage, milliseconds. Server (Server-Timing): parse, queue,
-// mesh and exact renders, finish (diffs + heatmaps + pixel bytes, wall;
-// heatmap and encode are their sums over the panels). Browser: input ->
-// request issued, issued -> answered (the server's time, the socket, the
-// answer's headers in the page's hands), -> body read (the transfer into
-// the page's buffer), -> panels drawn.
+// mesh and exact renders, finish (diffs + heatmaps + PNGs, wall; heatmap and
+// encode are their sums over the panels). Browser: input -> request issued,
+// issued -> first byte (the server's time and the socket), first -> last
+// byte (transfer), last byte -> multipart parsed, -> PNGs decoded, -> shown.
 function breakdown(timings) {
-  const t = timings.filter((x) => x && x.server && x.received);
+  const t = timings.filter((x) => x && x.server && x.responseEnd);
   if (!t.length) return "no stage timings";
   const stage = (f) => median(t.map(f)).toFixed(1);
   const server = ["parse", "queue", "mesh", "exact", "heatmap", "encode", "finish"].map((k) => k + " " + stage((x) => x.server[k] || 0)).join(", ");
   return "stages (median ms): server: " + server + " | browser: issue " + stage((x) => x.issued - x.input) +
-         ", to answer " + stage((x) => x.answered - x.issued) +
-         ", body " + stage((x) => x.received - x.answered) + ", draw " + stage((x) => x.shown - x.received);
+         ", to first byte " + stage((x) => x.responseStart - x.issued) + ", transfer " + stage((x) => x.responseEnd - x.responseStart) +
+         ", parse " + stage((x) => x.received - x.responseEnd) + ", decode " + stage((x) => x.decoded - x.blobs) +
+         ", show " + stage((x) => x.shown - x.decoded);
 }
 
 async function main() {

@@ -53,7 +53,7 @@ async function main() {
   const pressKeys = async (sel, key, n) => { await page.focus(sel); for (let i = 0; i < n; i++) await page.keyboard.press(key); };
   const setColour = (sel, value) => page.$eval(sel, (el, v) => { el.value = v; el.dispatchEvent(new Event("input", { bubbles: true })); }, value);
   async function drag(dx, dy) {
-    const box = await (await page.$('#panels canvas[data-kind="mesh"][data-mode="phong"]')).boundingBox();
+    const box = await (await page.$('#panels img[data-kind="mesh"][data-mode="phong"]')).boundingBox();
     const x = box.x + box.width / 2, y = box.y + box.height / 2;
     await page.mouse.move(x, y);
     await page.mouse.down();

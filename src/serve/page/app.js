@@ -24,11 +24,9 @@ let framed = null;        // {eye, target} the server framed (before any orbit)
 let inFlight = false, stale = false, inputTime = 0;
 let shownState = null;    // the encoded state the panels show
 let shownCamera = null;   // the camera the server resolved for them: {eye, target, near, far} as text
-const shown = [];         // what the panels display: {label, request, canvas, kind}
-let bodyBuffer = new ArrayBuffer(0);  // the last /api/panels answer: the next is read into it (no allocation a state)
+const shown = [];         // what the panels display: {label, request, blobUrl, headers}
 // For tests and the latency benchmark: per shown state, the input-to-panels
-// time and its stages (performance.now() marks: input, issued, answered
-// (headers in), received (body read), shown; the server's Server-Timing).
+// time and its stages (performance.now() marks, the server's Server-Timing).
 const stats = { generations: 0, latencies: [], timings: [], errors: 0 };
 const el = (id) => document.getElementById(id);
 
@@ -124,51 +122,19 @@ function serverTiming(text) {
   return out;
 }
 
-// A response body read into bodyBuffer (grown when too small) by a reader
-// that fills a buffer of ours ("byob"), transferred into each read and
-// given back in its answer: the page keeps one buffer for every state,
-// where res.arrayBuffer() takes a new one each time, and a state is ~5 MB
-// (reading it so took a third of the time: docs/serve.md, "Latency").
-async function readBody(res) {
-  const length = Number(res.headers.get("Content-Length"));
-  if (!Number.isSafeInteger(length) || length <= 0) throw new Error("/api/panels: no Content-Length in the answer");
-  // Grown with room to spare (the JSON part's length varies by a few bytes);
-  // at least one byte more than announced, to see a longer body.
-  let buf = bodyBuffer.byteLength > length ? bodyBuffer : new ArrayBuffer(length + (length >> 4) + 1);
-  const reader = res.body.getReader({ mode: "byob" });
-  let at = 0;
-  for (;;) {
-    const { done, value } = await reader.read(new Uint8Array(buf, at, buf.byteLength - at));
-    buf = value.buffer;
-    if (done) break;
-    at += value.byteLength;
-    if (at > length) throw new Error("/api/panels: the answer is longer than its Content-Length");
-  }
-  bodyBuffer = buf;
-  if (at !== length) throw new Error("/api/panels: the answer ended after " + at + " of " + length + " bytes");
-  return new Uint8Array(buf, 0, length);
-}
-
-// The /api/panels answer (multipart/form-data, docs/serve.md): part
-// "panels" first, the JSON of each panel's headers, size and the bytes of
-// its RGBA pixels ([begin, end) counted from the end of the JSON), then the
-// pixels, which become ImageData over the body as it is (no copy, no scan
-// for boundaries).
+// The /api/panels answer (multipart/form-data): part "panels" first, the
+// JSON of each panel's headers and the bytes of its PNG part ([begin, end)
+// from the end of the JSON), then the PNGs. The PNGs are slices of the
+// body (no copy, no scan of the megabytes); only the first part is read.
 async function readPanels(res) {
   const boundary = (res.headers.get("Content-Type") || "").match(/boundary=([\w-]+)/);
-  if (!boundary) throw new Error("/api/panels: not the multipart answer expected");
-  const body = await readBody(res);
-  const text = new TextDecoder("latin1").decode(body.subarray(0, 1 << 16));  // one character per byte: indices are byte offsets
-  const begin = text.indexOf("\r\n\r\n") + 4, end = begin >= 4 ? text.indexOf("\r\n--" + boundary[1], begin) : -1;
-  if (end < 0) throw new Error("/api/panels: no part 'panels' in the first 64 KiB of the answer");
-  const meta = JSON.parse(new TextDecoder().decode(body.subarray(begin, end))).panels;
-  for (const [k, p] of meta.entries()) {
-    const [b0, b1] = p.bytes;
-    if (!(p.width > 0 && p.height > 0 && b1 - b0 === p.width * p.height * 4 && b0 >= 0 && end + b1 <= body.length))
-      throw new Error("/api/panels: panel " + k + " has bytes [" + b0 + ", " + b1 + ") for " + p.width + "x" + p.height + " RGBA in " + body.length);
-    p.image = new ImageData(new Uint8ClampedArray(body.buffer, end + b0, b1 - b0), p.width, p.height);
-  }
-  return meta;
+  const body = await res.blob();
+  const head = new Uint8Array(await body.slice(0, 1 << 16).arrayBuffer());
+  const text = new TextDecoder("latin1").decode(head);  // one character per byte: indices are byte offsets
+  const begin = text.indexOf("\r\n\r\n") + 4, end = boundary ? text.indexOf("\r\n--" + boundary[1], begin) : -1;
+  if (begin < 4 || end < 0) throw new Error("/api/panels: not the multipart answer expected");
+  const meta = JSON.parse(new TextDecoder().decode(head.subarray(begin, end))).panels;
+  return { meta, pngs: meta.map((p) => body.slice(end + p.bytes[0], end + p.bytes[1], "image/png")) };
 }
 
 // Every panel of a state in one POST /api/panels: the scene once, each
@@ -184,16 +150,17 @@ async function renderPanels(panels, timing) {
     try { msg = (await res.json()).error; } catch (e) { /* not JSON */ }
     throw new Error(res.status + ": " + msg);
   }
-  timing.answered = performance.now();
   timing.server = serverTiming(res.headers.get("Server-Timing"));
-  const meta = await readPanels(res);
+  const { meta, pngs } = await readPanels(res);
   timing.received = performance.now();
-  return panels.map((panel, k) => {
+  const results = panels.map((panel, k) => {
     const headers = meta[k].headers, h = (key) => headers["X-Shadelab-" + key] ?? null;
-    return { ...panel, image: meta[k].image, triangles: Number(h("Triangles")), ms: Number(h("Ms")),
+    return { ...panel, blob: pngs[k], triangles: Number(h("Triangles")), ms: Number(h("Ms")),
              rmse: h("Rmse"), maxError: h("Max-Error"), scale: h("Heatmap-Scale"), eye: h("Eye"), target: h("Target"),
              near: h("Near"), far: h("Far") };
   });
+  timing.blobs = performance.now();
+  return results;
 }
 
 function caption(p, all) {
@@ -219,13 +186,21 @@ async function update() {
     history.replaceState(null, "", "#" + encodeState(s));
     updateCommand(s);
     const results = await pending;
+    const urls = results.map((r) => URL.createObjectURL(r.blob));
+    const imgs = urls.map((u) => Object.assign(new Image(), { src: u }));
+    await Promise.all(imgs.map((i) => i.decode()));
+    timing.decoded = performance.now();
     if (!framed && results[0].eye) framed = { eye: results[0].eye.split(",").map(Number), target: results[0].target.split(",").map(Number) };
-    showPanels(results);
+    showPanels(results, urls, imgs);
     shownState = encodeState(s);
     shownCamera = { eye: results[0].eye, target: results[0].target, near: results[0].near, far: results[0].far };
     updateCommand(s);
     stats.generations++;
     timing.shown = performance.now();
+    // The request's own marks: first byte and last byte of the answer.
+    const entry = performance.getEntriesByName(new URL("/api/panels", location.href).href).at(-1);
+    if (entry) Object.assign(timing, { requestStart: entry.requestStart, responseStart: entry.responseStart, responseEnd: entry.responseEnd });
+    performance.clearResourceTimings();
     stats.latencies.push(timing.shown - t0);
     stats.timings.push(timing);
     setStatus(results.length + " panels · " + results.reduce((a, r) => a + r.ms, 0).toFixed(1) + " ms of rendering", false);
@@ -238,40 +213,29 @@ async function update() {
   else document.body.dataset.idle = String(stats.generations + stats.errors);
 }
 
-// The panels drawn: the same canvases as the last state when the panels are
-// the same kinds, modes and sizes (the usual slider step), else new ones.
-function showPanels(results) {
+function showPanels(results, urls, imgs) {
+  for (const old of shown) URL.revokeObjectURL(old.blobUrl);
+  shown.length = 0;
   const box = el("panels");
-  const same = shown.length === results.length && results.every((r, k) => shown[k].kind === r.kind && shown[k].mode === r.mode &&
-    shown[k].canvas.width === r.image.width && shown[k].canvas.height === r.image.height);
-  if (!same) {
-    shown.length = 0;
-    box.textContent = "";
-    for (const r of results) {
-      const fig = document.createElement("figure");
-      fig.className = r.kind === "heatmap" ? "heat" : "";
-      const canvas = Object.assign(document.createElement("canvas"), { width: r.image.width, height: r.image.height });
-      canvas.setAttribute("role", "img");
-      canvas.dataset.kind = r.kind;
-      canvas.dataset.mode = r.mode;
-      if (r.kind !== "heatmap") attachDrag(canvas);
-      const cap = document.createElement("figcaption");
-      fig.append(canvas, cap);
-      box.append(fig);
-      shown.push({ kind: r.kind, mode: r.mode, canvas, cap });
-    }
-    // Heatmaps go on the second row, under their mode's panel.
-    box.style.gridTemplateColumns = "repeat(" + (results.length > 3 ? 4 : 3) + ", max-content)";
-  }
+  box.textContent = "";
   results.forEach((r, k) => {
-    const p = shown[k];
-    p.canvas.getContext("2d").putImageData(r.image, 0, 0);
-    p.canvas.setAttribute("aria-label", r.kind + " " + r.mode);
-    p.canvas.dataset.request = JSON.stringify(r.request);
-    p.cap.innerHTML = caption(r, results);
-    p.label = p.cap.textContent;
-    p.request = r.request;
+    const fig = document.createElement("figure");
+    fig.className = r.kind === "heatmap" ? "heat" : "";
+    const img = imgs[k];
+    img.alt = r.kind + " " + r.mode;
+    img.dataset.kind = r.kind;
+    img.dataset.mode = r.mode;
+    img.dataset.request = JSON.stringify(r.request);
+    img.draggable = false;
+    if (r.kind !== "heatmap") attachDrag(img);
+    const cap = document.createElement("figcaption");
+    cap.innerHTML = caption(r, results);
+    fig.append(img, cap);
+    box.append(fig);
+    shown.push({ label: cap.textContent, request: r.request, blobUrl: urls[k], img, kind: r.kind });
   });
+  // Heatmaps go on the second row, under their mode's panel.
+  box.style.gridTemplateColumns = "repeat(" + (results.length > 3 ? 4 : 3) + ", max-content)";
 }
 
 function setStatus(text, error) {
@@ -361,10 +325,10 @@ function orbit(v, dx, dy) {
   elv = Math.max(-1.5, Math.min(1.5, elv + dy * 0.01));
   return [r * Math.cos(elv) * Math.sin(az), r * Math.sin(elv), r * Math.cos(elv) * Math.cos(az)];
 }
-function attachDrag(canvas) {
-  canvas.addEventListener("pointerdown", (e) => {
+function attachDrag(img) {
+  img.addEventListener("pointerdown", (e) => {
     e.preventDefault();
-    canvas.setPointerCapture(e.pointerId);
+    img.setPointerCapture(e.pointerId);
     let last = [e.clientX, e.clientY];
     const light = e.shiftKey || el("drag-light").checked;
     const move = (ev) => {
@@ -387,9 +351,9 @@ function attachDrag(canvas) {
         }
       });
     };
-    const up = () => { canvas.removeEventListener("pointermove", move); canvas.removeEventListener("pointerup", up); };
-    canvas.addEventListener("pointermove", move);
-    canvas.addEventListener("pointerup", up);
+    const up = () => { img.removeEventListener("pointermove", move); img.removeEventListener("pointerup", up); };
+    img.addEventListener("pointermove", move);
+    img.addEventListener("pointerup", up);
   });
 }
 
@@ -448,7 +412,7 @@ async function downloadFigure() {
   const pad = 8, capH = 34, titleH = 24;
   const cols = shown.length > 3 ? 4 : 3;
   const rows = shown.length > 4 ? 2 : 1;
-  const cellW = Math.max(...shown.map((p) => p.canvas.width)), cellH = Math.max(...shown.map((p) => p.canvas.height));
+  const cellW = Math.max(...shown.map((p) => p.img.naturalWidth)), cellH = Math.max(...shown.map((p) => p.img.naturalHeight));
   const canvas = document.createElement("canvas");
   canvas.width = pad + cols * (cellW + pad);
   canvas.height = titleH + rows * (cellH + capH + pad) + pad;
@@ -462,7 +426,7 @@ async function downloadFigure() {
   shown.forEach((p, k) => {
     const col = k < 4 ? k : k - 4, row = k < 4 ? 0 : 1;
     const x = pad + col * (cellW + pad), y = titleH + row * (cellH + capH + pad);
-    g.drawImage(p.canvas, x, y);
+    g.drawImage(p.img, x, y);
     g.fillStyle = "#c8c8c8";
     g.font = "12px sans-serif";
     p.label.split("\n").forEach((line, i) => g.fillText(line, x, y + cellH + 14 + 14 * i));

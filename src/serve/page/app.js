@@ -181,8 +181,8 @@ async function update() {
     const timing = { input: t0 };
     const pending = renderPanels(panelsFor(s), timing);
     // The URL and the command box follow once the request is on its way:
-    // replaceState takes milliseconds (up to 20 seen), which then overlap
-    // the server's work instead of delaying the request.
+    // replaceState can take milliseconds, which then overlap the server's
+    // work instead of delaying the request.
     history.replaceState(null, "", "#" + encodeState(s));
     updateCommand(s);
     const results = await pending;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstddef>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -244,47 +245,99 @@ template <>
 struct SetupLanes<4> {
   typedef std::int32_t I __attribute__((vector_size(16)));
   typedef std::uint32_t U __attribute__((vector_size(16)));
+  typedef float F __attribute__((vector_size(16)));
+  typedef double D __attribute__((vector_size(32)));
 };
 template <>
 struct SetupLanes<8> {
   typedef std::int32_t I __attribute__((vector_size(32)));
   typedef std::uint32_t U __attribute__((vector_size(32)));
+  typedef float F __attribute__((vector_size(32)));
+  typedef double D __attribute__((vector_size(64)));
 };
 template <>
 struct SetupLanes<16> {
   typedef std::int32_t I __attribute__((vector_size(64)));
   typedef std::uint32_t U __attribute__((vector_size(64)));
+  typedef float F __attribute__((vector_size(64)));
+  typedef double D __attribute__((vector_size(128)));
 };
+
+// What the scalar loop after the lanes does with a lane: write its record
+// from the lanes, or set it up in Emitter::emit (too big for 32-bit lanes).
+inline constexpr std::int32_t kActionFast = 1, kActionScalar = 2;
 
 template <int L>
 struct FrontEnd {
   using I = typename SetupLanes<L>::I;
   using U = typename SetupLanes<L>::U;
+  using F = typename SetupLanes<L>::F;
+  using D = typename SetupLanes<L>::D;
 
-  // in: window positions of the three vertices (24.8 fixed point)
-  alignas(64) std::int32_t ax[L], ay[L], bx[L], by[L], cx[L], cy[L];
-  // out, per lane
-  alignas(64) std::int32_t fast[L];    // -1: the results below are exact for this lane
-  alignas(64) std::int32_t accept[L];  // -1: emit it (only meaningful where fast)
-  alignas(64) std::int32_t swap[L];    // -1: vertices 1 and 2 swapped for a positive area
-  alignas(64) std::int32_t area[L], x0[L], x1[L], y0[L], y1[L], top_left[L], micro[L];
+  // in: the three window vertices of each lane as the vertex stage stores
+  // them (x, y, z, q; 24.8 fixed point, then floats), copied whole
+  alignas(64) ScreenVertex sa[L], sb[L], sc[L];
+  // out, per lane: what to do with it (kAction*), and for kActionFast the
+  // record's fields, vertices 1 and 2 already swapped for a positive area
+  alignas(64) std::int32_t action[L];
+  alignas(64) std::int32_t bx[L], by[L], cx[L], cy[L], box_lo[L], box_hi[L], flags[L], swap[L];
+  alignas(64) float bq[L], cq[L], dz1[L], dz2[L];
 
-  template <class V>
-  [[gnu::always_inline]] static V load(const std::int32_t* p) {
+  template <class V, class T>
+  [[gnu::always_inline]] static V load(const T* p) {
     V v;
     std::memcpy(&v, p, sizeof v);
     return v;
   }
-  template <class V>
-  [[gnu::always_inline]] static void store(std::int32_t* p, const V& v) {
+  template <class V, class T>
+  [[gnu::always_inline]] static void store(T* p, const V& v) {
     std::memcpy(p, &v, sizeof v);
   }
   [[gnu::always_inline]] static I vmin(I a, I b) { return a < b ? a : b; }
   [[gnu::always_inline]] static I vmax(I a, I b) { return a < b ? b : a; }
 
-  [[gnu::always_inline]] void run(int width, int height, bool cull) {
-    const I Ax = load<I>(ax), Ay = load<I>(ay), Bx0 = load<I>(bx), By0 = load<I>(by), Cx0 = load<I>(cx),
-            Cy0 = load<I>(cy);
+  // Component C (0 x, 1 y, 2 z, 3 q) of L ScreenVertex records, as one
+  // vector (two-source shuffles of the records' 4L words).
+  template <int C>
+  [[gnu::always_inline]] static I component(const ScreenVertex* s) {
+    static_assert(sizeof(ScreenVertex) == 16);
+    const I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
+    if constexpr (L == 4) {
+      return __builtin_shufflevector(__builtin_shufflevector(v0, v1, C, C + 4), __builtin_shufflevector(v2, v3, C, C + 4),
+                                     0, 1, 2, 3);
+    } else if constexpr (L == 8) {
+      return __builtin_shufflevector(__builtin_shufflevector(v0, v1, C, C + 4, C + 8, C + 12),
+                                     __builtin_shufflevector(v2, v3, C, C + 4, C + 8, C + 12), 0, 1, 2, 3, 4, 5, 6, 7);
+    } else {
+      return __builtin_shufflevector(
+          __builtin_shufflevector(v0, v1, C, C + 4, C + 8, C + 12, C + 16, C + 20, C + 24, C + 28),
+          __builtin_shufflevector(v2, v3, C, C + 4, C + 8, C + 12, C + 16, C + 20, C + 24, C + 28), 0, 1, 2, 3, 4, 5, 6,
+          7, 8, 9, 10, 11, 12, 13, 14, 15);
+    }
+  }
+  [[gnu::always_inline]] static I lane_bits() {
+    I b;
+    for (int j = 0; j < L; ++j) b[j] = 1 << j;
+    return b;
+  }
+  [[gnu::always_inline]] static unsigned or_lanes(I v) {
+    std::int32_t a[L];
+    store(a, v);
+    std::int32_t r = 0;
+    for (int j = 0; j < L; ++j) r |= a[j];
+    return static_cast<unsigned>(r);
+  }
+
+  // live: bit j set if lane j needs no clipping. Returns the lanes that
+  // need work in the scalar loop: kActionFast (records from the lanes) or
+  // kActionScalar (too big for 32-bit lanes: Emitter::emit).
+  [[gnu::always_inline]] unsigned run(unsigned live_bits, int width, int height, bool cull) {
+    const I bits = lane_bits();
+    const I live = (bits & static_cast<std::int32_t>(live_bits)) != 0;
+    // Lanes that are not live (clipped, skipped, past the end) compute on zeros.
+    const I Ax = component<0>(sa) & live, Ay = component<1>(sa) & live;
+    const I Bx0 = component<0>(sb) & live, By0 = component<1>(sb) & live;
+    const I Cx0 = component<0>(sc) & live, Cy0 = component<1>(sc) & live;
     const I xmin = vmin(vmin(Ax, Bx0), Cx0), xmax = vmax(vmax(Ax, Bx0), Cx0);
     const I ymin = vmin(vmin(Ay, By0), Cy0), ymax = vmax(vmax(Ay, By0), Cy0);
     const I zero = I{};
@@ -294,7 +347,7 @@ struct FrontEnd {
     const I Y0 = vmax((ymin - kHalfPixel + kSubpixel - 1) >> kSubpixelBits, zero);
     const I Y1 = vmin((ymax - kHalfPixel) >> kSubpixelBits, zero + (height - 1));
     const I ext = vmax(xmax - xmin, ymax - ymin);
-    store(fast, ext <= 30000);
+    const I fast = ext <= 30000;
     // Coordinates and their differences fit easily (|x| < 2^25 within the
     // guard band); products and their sums are formed in wrapping unsigned
     // lanes: exact where `fast` holds, and free of signed overflow (undefined
@@ -329,41 +382,51 @@ struct FrontEnd {
     const I c11 = wide_x & wide_y & ((add(add(E0, sx0), sy0) | add(add(E1, sx1), sy1) | add(add(E2, sx2), sy2)) >= 0);
     const I m = tiny & ((c00 & 1) | (c10 & 2) | (c01 & 4) | (c11 & 8));
     ok &= ~(tiny & (m == 0));  // a tiny piece covering no center is dropped
-    store(accept, ok);
+    const I emit = live & fast & ok;
+    const I act = (emit & kActionFast) | (live & ~fast & kActionScalar);
+    store(action, act);
     store(swap, neg);
-    store(area, neg ? (I)((U)zero - (U)ar) : ar);
-    store(x0, X0), store(x1, X1), store(y0, Y0), store(y1, Y1);
-    store(top_left, (tl0 & 1) | (tl1 & 2) | (tl2 & 4));
-    store(micro, m);
+    store(bx, Bx), store(by, By), store(cx, Cx), store(cy, Cy);
+    // The record's words x0 | y0 << 16, x1 | y1 << 16 and top_left | micro << 16 (wide = 0).
+    store(box_lo, X0 | (Y0 << 16)), store(box_hi, X1 | (Y1 << 16));
+    store(flags, ((tl0 & 1) | (tl1 & 2) | (tl2 & 4)) | (m << 16));
+    // q and the depth plane: window depth is affine in screen space,
+    // z = z0 + (E_1 (z1 - z0) + E_2 (z2 - z0)) / area, in double as in
+    // Emitter::emit (the same IEEE operations lane by lane, so the same bits).
+    const I Bq0 = component<3>(sb), Cq0 = component<3>(sc);
+    store(bq, (F)(neg ? Cq0 : Bq0)), store(cq, (F)(neg ? Bq0 : Cq0));
+    const I Az = component<2>(sa) & emit, Bz0 = component<2>(sb) & emit, Cz0 = component<2>(sc) & emit;
+    const I Bz = neg ? Cz0 : Bz0, Cz = neg ? Bz0 : Cz0;
+    const I area = emit ? (neg ? (I)((U)zero - (U)ar) : ar) : zero + 1;  // 1 where not emitted: no division by 0
+    const D inv_area = 1.0 / __builtin_convertvector(area, D);
+    const D az = __builtin_convertvector((F)Az, D);
+    store(dz1, __builtin_convertvector((__builtin_convertvector((F)Bz, D) - az) * inv_area, F));
+    store(dz2, __builtin_convertvector((__builtin_convertvector((F)Cz, D) - az) * inv_area, F));
+    return or_lanes((act != 0) & bits);  // bit j where lane j has an action (act is a code, not a mask)
   }
 };
 
-// Lane j of a FrontEnd that accepted it, as Emitter::emit would set it up.
+// Lane j of a FrontEnd that accepted it, as Emitter::emit would set it up:
+// the record's sixteen 32-bit words (see TriSetup).
 template <int L>
-[[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
-                                             const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
-                                             SetupChunk& out, std::size_t& used, bool stream, int two_sided) {
-  const bool swapped = f.swap[j] != 0;
-  const ScreenVertex& b = swapped ? c0 : b0;
-  const ScreenVertex& c = swapped ? b0 : c0;
-  TriSetup t;
-  t.X[0] = a.x, t.X[1] = b.x, t.X[2] = c.x;
-  t.Y[0] = a.y, t.Y[1] = b.y, t.Y[2] = c.y;
-  t.q[0] = a.q, t.q[1] = b.q, t.q[2] = c.q;
-  t.x0 = static_cast<std::uint16_t>(f.x0[j]), t.x1 = static_cast<std::uint16_t>(f.x1[j]);
-  t.y0 = static_cast<std::uint16_t>(f.y0[j]), t.y1 = static_cast<std::uint16_t>(f.y1[j]);
-  t.top_left = static_cast<std::uint8_t>(f.top_left[j]);
-  t.wide = 0;
-  t.micro = static_cast<std::uint8_t>(f.micro[j]);
-  const double inv_area = 1.0 / static_cast<double>(f.area[j]);
-  t.z0 = a.z;
-  t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
-  t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
-  out.refs.push_back({{idx.x, swapped ? idx.z : idx.y, swapped ? idx.y : idx.z}, tri, kNoRemap});
-  // two_sided: -1 off, else whether the normals oppose the winding; a
-  // piece is back-facing when its vertices did not need swapping.
-  if (two_sided >= 0) out.back.push_back(static_cast<std::uint8_t>(!swapped != (two_sided != 0)));
-  append_record(out, used, t, stream);
+[[gnu::always_inline]] inline void fill_lane(const FrontEnd<L>& f, int j, TriSetup& t) {
+  static_assert(offsetof(TriSetup, x0) == 24 && offsetof(TriSetup, x1) == 28 && offsetof(TriSetup, z0) == 32 &&
+                offsetof(TriSetup, q) == 44 && offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
+                offsetof(TriSetup, micro) == 58);
+  const ScreenVertex& a = f.sa[j];
+  std::int32_t w[16];
+  w[0] = a.x, w[1] = f.bx[j], w[2] = f.cx[j];
+  w[3] = a.y, w[4] = f.by[j], w[5] = f.cy[j];
+  w[6] = f.box_lo[j], w[7] = f.box_hi[j];
+  std::memcpy(&w[8], &a.z, 4);
+  std::memcpy(&w[9], &f.dz1[j], 4);
+  std::memcpy(&w[10], &f.dz2[j], 4);
+  std::memcpy(&w[11], &a.q, 4);
+  std::memcpy(&w[12], &f.bq[j], 4);
+  std::memcpy(&w[13], &f.cq[j], 4);
+  w[14] = f.flags[j];
+  w[15] = 0;
+  std::memcpy(static_cast<void*>(&t), w, sizeof w);
 }
 
 // One chunk: clip, set up and bin its triangles, L at a time. Compiled once
@@ -390,58 +453,61 @@ template <int L>
   FaceBatcher faces(in);
   const bool per_face = in.mode->face != nullptr;
   FrontEnd<L> fe;
-  std::uint8_t kind[L];  // 0 skip, 1 no clipping needed, 2 clip
   glm::uvec3 idx[L];
+  const ScreenVertex* screen = vb.screen.data();
+  const std::uint8_t* outcode = vb.outcode.data();
 
-  for (std::uint32_t t0 = tri_begin; t0 < tri_end; t0 += L) {
+  for (std::uint32_t t0 = tri_begin; t0 < tri_end && nverts > 0; t0 += L) {
     const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
-    // The lanes' inputs: window positions of the triangles that need no
-    // clipping (kind 1), zeros in every other lane (skipped, clipped, past n).
+    // The lanes' inputs, without a branch per lane: every lane's three
+    // window vertices (vertex 0 for an index out of range), and which lanes
+    // need no clipping (live) and which do (clip). Lanes that are neither
+    // (dropped, past n) are ignored.
+    unsigned live = 0, clip = 0;
     for (int j = 0; j < n; ++j) {
       const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
       idx[j] = v;
-      std::uint8_t k = 0;
-      if (std::max(v.x, std::max(v.y, v.z)) < nverts) {
-        const unsigned oc0 = vb.outcode[v.x], oc1 = vb.outcode[v.y], oc2 = vb.outcode[v.z];
-        const unsigned any = oc0 | oc1 | oc2;
-        // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
-        const bool drop = (any & kInvalid) != 0 || (oc0 & oc1 & oc2 & kFrustumBits) != 0;
-        k = drop ? 0 : ((any & kClipBits) != 0 ? 2 : 1);
-      }
-      kind[j] = k;
-      if (k == 1) {
-        const ScreenVertex &a = vb.screen[v.x], &b = vb.screen[v.y], &c = vb.screen[v.z];
-        fe.ax[j] = a.x, fe.ay[j] = a.y, fe.bx[j] = b.x, fe.by[j] = b.y, fe.cx[j] = c.x, fe.cy[j] = c.y;
-      } else {
-        fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
-      }
+      const bool valid = std::max(v.x, std::max(v.y, v.z)) < nverts;
+      const std::uint32_t ia = valid ? v.x : 0u, ib = valid ? v.y : 0u, ic = valid ? v.z : 0u;
+      const unsigned oc0 = outcode[ia], oc1 = outcode[ib], oc2 = outcode[ic];
+      const unsigned any = oc0 | oc1 | oc2;
+      // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
+      const bool keep = valid && (any & kInvalid) == 0 && (oc0 & oc1 & oc2 & kFrustumBits) == 0;
+      const bool clipped = (any & kClipBits) != 0;
+      live |= static_cast<unsigned>(keep && !clipped) << j;
+      clip |= static_cast<unsigned>(keep && clipped) << j;
+      fe.sa[j] = screen[ia], fe.sb[j] = screen[ib], fe.sc[j] = screen[ic];
     }
-    for (int j = n; j < L; ++j) {
-      kind[j] = 0;
-      fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
-    }
-    fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
-    for (int j = 0; j < n; ++j) {
-      if (kind[j] == 0) continue;
+    for (int j = n; j < L; ++j) fe.sa[j] = fe.sb[j] = fe.sc[j] = ScreenVertex{};
+    const unsigned todo = fe.run(live, in.viewport.width, in.viewport.height, in.cull_back_faces) | clip;
+    // In lane order, so that the records keep the input order.
+    for (unsigned bits = todo; bits != 0; bits &= bits - 1) {
+      const int j = __builtin_ctz(bits);
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
       const glm::uvec3 v = idx[j];
-      bool emitted = false;
+      bool emitted = true;
       emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
-      if (kind[j] == 1) {
-        if (fe.fast[j]) {
-          emitted = fe.accept[j] != 0;
-          if (emitted)
-            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, stream,
-                      two_sided ? int{emitter.flip} : -1);
+      if (fe.action[j] == kActionFast) {
+        const bool swapped = fe.swap[j] != 0;
+        if (stream) {
+          TriSetup rec;
+          fill_lane(fe, j, rec);
+          append_record(out, used, rec, true);
         } else {
-          ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
-          std::uint32_t verts[3] = {v.x, v.y, v.z};
-          emitted = emitter.emit(s, verts, t, nullptr);
+          fill_lane(fe, j, out.tris.emplace_back());
         }
+        out.refs.push_back({{v.x, swapped ? v.z : v.y, swapped ? v.y : v.z}, t, kNoRemap});
+        // A piece is back-facing when its vertices did not need swapping.
+        if (two_sided) out.back.push_back(static_cast<std::uint8_t>(!swapped != emitter.flip));
+      } else if (fe.action[j] == kActionScalar) {
+        ScreenVertex s[3] = {screen[v.x], screen[v.y], screen[v.z]};
+        std::uint32_t verts[3] = {v.x, v.y, v.z};
+        emitted = emitter.emit(s, verts, t, nullptr);
       } else {
+        emitted = false;
         ++out.clipped;
         const std::uint8_t planes =
-            static_cast<std::uint8_t>((vb.outcode[v.x] | vb.outcode[v.y] | vb.outcode[v.z]) & kClipBits);
+            static_cast<std::uint8_t>((outcode[v.x] | outcode[v.y] | outcode[v.z]) & kClipBits);
         const glm::vec4 cv[3] = {clip_position(mesh, vb, v.x), clip_position(mesh, vb, v.y), clip_position(mesh, vb, v.z)};
         ClipPolygon poly;
         clip_triangle(cv, planes, in.viewport, poly);

@@ -277,11 +277,11 @@ struct FrontEnd {
   // in: the three window vertices of each lane as the vertex stage stores
   // them (x, y, z, q; 24.8 fixed point, then floats), copied whole
   alignas(64) ScreenVertex sa[L], sb[L], sc[L];
-  // out, per lane: what to do with it (kAction*), and for kActionFast the
-  // record's fields, vertices 1 and 2 already swapped for a positive area
-  alignas(64) std::int32_t action[L];
-  alignas(64) std::int32_t bx[L], by[L], cx[L], cy[L], box_lo[L], box_hi[L], flags[L], swap[L];
-  alignas(64) float bq[L], cq[L], dz1[L], dz2[L];
+  // out, per lane: what to do with it (kAction*), and for kActionFast its
+  // record, vertices 1 and 2 already swapped for a positive area (the
+  // records of the other lanes hold garbage)
+  alignas(64) std::int32_t action[L], swap[L];
+  alignas(64) TriSetup rec[L];
 
   template <class V, class T>
   [[gnu::always_inline]] static V load(const T* p) {
@@ -319,6 +319,39 @@ struct FrontEnd {
     I b;
     for (int j = 0; j < L; ++j) b[j] = 1 << j;
     return b;
+  }
+  // Transposition by exchanging off-diagonal blocks of B lanes between rows
+  // i and i + B (i & B == 0): lo keeps row i's lanes j & B == 0 and takes
+  // row i+B's lanes j - B for the others; hi the complement.
+  template <int B, std::size_t... J>
+  [[gnu::always_inline]] static I pick_lo(I a, I b, std::index_sequence<J...>) {
+    return __builtin_shufflevector(a, b, ((J & B) == 0 ? int(J) : int(L + J - B))...);
+  }
+  template <int B, std::size_t... J>
+  [[gnu::always_inline]] static I pick_hi(I a, I b, std::index_sequence<J...>) {
+    return __builtin_shufflevector(a, b, ((J & B) == 0 ? int(J + B) : int(L + J))...);
+  }
+  template <int B>
+  [[gnu::always_inline]] static void transpose(I* r) {
+#pragma GCC unroll 16
+    for (int i = 0; i < L; ++i) {
+      if (i & B) continue;
+      const I lo = pick_lo<B>(r[i], r[i + B], std::make_index_sequence<L>{});
+      const I hi = pick_hi<B>(r[i], r[i + B], std::make_index_sequence<L>{});
+      r[i] = lo, r[i + B] = hi;
+    }
+    if constexpr (2 * B < L) transpose<2 * B>(r);
+  }
+  // Word k of lane j's record is w[k][j]: the 16 x L words transposed in
+  // 16 / L square blocks, lane j's row of block b stored at word b L of rec[j].
+  [[gnu::always_inline]] void store_records(I (&w)[16]) {
+#pragma GCC unroll 4
+    for (int b = 0; b < 16 / L; ++b) {
+      I* r = w + b * L;
+      transpose<1>(r);
+#pragma GCC unroll 16
+      for (int j = 0; j < L; ++j) std::memcpy(reinterpret_cast<char*>(&rec[j]) + 4 * b * L, &r[j], sizeof(I));
+    }
   }
   [[gnu::always_inline]] static unsigned or_lanes(I v) {
     std::int32_t a[L];
@@ -386,48 +419,30 @@ struct FrontEnd {
     const I act = (emit & kActionFast) | (live & ~fast & kActionScalar);
     store(action, act);
     store(swap, neg);
-    store(bx, Bx), store(by, By), store(cx, Cx), store(cy, Cy);
-    // The record's words x0 | y0 << 16, x1 | y1 << 16 and top_left | micro << 16 (wide = 0).
-    store(box_lo, X0 | (Y0 << 16)), store(box_hi, X1 | (Y1 << 16));
-    store(flags, ((tl0 & 1) | (tl1 & 2) | (tl2 & 4)) | (m << 16));
     // q and the depth plane: window depth is affine in screen space,
     // z = z0 + (E_1 (z1 - z0) + E_2 (z2 - z0)) / area, in double as in
     // Emitter::emit (the same IEEE operations lane by lane, so the same bits).
     const I Bq0 = component<3>(sb), Cq0 = component<3>(sc);
-    store(bq, (F)(neg ? Cq0 : Bq0)), store(cq, (F)(neg ? Bq0 : Cq0));
     const I Az = component<2>(sa) & emit, Bz0 = component<2>(sb) & emit, Cz0 = component<2>(sc) & emit;
     const I Bz = neg ? Cz0 : Bz0, Cz = neg ? Bz0 : Cz0;
     const I area = emit ? (neg ? (I)((U)zero - (U)ar) : ar) : zero + 1;  // 1 where not emitted: no division by 0
     const D inv_area = 1.0 / __builtin_convertvector(area, D);
     const D az = __builtin_convertvector((F)Az, D);
-    store(dz1, __builtin_convertvector((__builtin_convertvector((F)Bz, D) - az) * inv_area, F));
-    store(dz2, __builtin_convertvector((__builtin_convertvector((F)Cz, D) - az) * inv_area, F));
+    const F dz1 = __builtin_convertvector((__builtin_convertvector((F)Bz, D) - az) * inv_area, F);
+    const F dz2 = __builtin_convertvector((__builtin_convertvector((F)Cz, D) - az) * inv_area, F);
+    // The record's sixteen 32-bit words in TriSetup's order (float fields by
+    // their bits); words 6, 7 and 14 pack x0 | y0 << 16, x1 | y1 << 16 and
+    // top_left | wide << 8 | micro << 16, with wide = 0; word 15 is padding.
+    static_assert(offsetof(TriSetup, x0) == 24 && offsetof(TriSetup, y0) == 26 && offsetof(TriSetup, x1) == 28 &&
+                  offsetof(TriSetup, y1) == 30 && offsetof(TriSetup, z0) == 32 && offsetof(TriSetup, q) == 44 &&
+                  offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
+                  offsetof(TriSetup, micro) == 58);
+    I w[16] = {Ax, Bx, Cx, Ay, By, Cy, X0 | (Y0 << 16), X1 | (Y1 << 16), Az, (I)dz1, (I)dz2, component<3>(sa),
+               neg ? Cq0 : Bq0, neg ? Bq0 : Cq0, (tl0 & 1) | (tl1 & 2) | (tl2 & 4) | (m << 16), zero};
+    store_records(w);
     return or_lanes((act != 0) & bits);  // bit j where lane j has an action (act is a code, not a mask)
   }
 };
-
-// Lane j of a FrontEnd that accepted it, as Emitter::emit would set it up:
-// the record's sixteen 32-bit words (see TriSetup).
-template <int L>
-[[gnu::always_inline]] inline void fill_lane(const FrontEnd<L>& f, int j, TriSetup& t) {
-  static_assert(offsetof(TriSetup, x0) == 24 && offsetof(TriSetup, x1) == 28 && offsetof(TriSetup, z0) == 32 &&
-                offsetof(TriSetup, q) == 44 && offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
-                offsetof(TriSetup, micro) == 58);
-  const ScreenVertex& a = f.sa[j];
-  std::int32_t w[16];
-  w[0] = a.x, w[1] = f.bx[j], w[2] = f.cx[j];
-  w[3] = a.y, w[4] = f.by[j], w[5] = f.cy[j];
-  w[6] = f.box_lo[j], w[7] = f.box_hi[j];
-  std::memcpy(&w[8], &a.z, 4);
-  std::memcpy(&w[9], &f.dz1[j], 4);
-  std::memcpy(&w[10], &f.dz2[j], 4);
-  std::memcpy(&w[11], &a.q, 4);
-  std::memcpy(&w[12], &f.bq[j], 4);
-  std::memcpy(&w[13], &f.cq[j], 4);
-  w[14] = f.flags[j];
-  w[15] = 0;
-  std::memcpy(static_cast<void*>(&t), w, sizeof w);
-}
 
 // One chunk: clip, set up and bin its triangles, L at a time. Compiled once
 // per instruction set (below), like the raster and shading kernels; integer
@@ -489,13 +504,7 @@ template <int L>
       emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
       if (fe.action[j] == kActionFast) {
         const bool swapped = fe.swap[j] != 0;
-        if (stream) {
-          TriSetup rec;
-          fill_lane(fe, j, rec);
-          append_record(out, used, rec, true);
-        } else {
-          fill_lane(fe, j, out.tris.emplace_back());
-        }
+        append_record(out, used, fe.rec[j], stream);
         out.refs.push_back({{v.x, swapped ? v.z : v.y, swapped ? v.y : v.z}, t, kNoRemap});
         // A piece is back-facing when its vertices did not need swapping.
         if (two_sided) out.back.push_back(static_cast<std::uint8_t>(!swapped != emitter.flip));

@@ -264,8 +264,9 @@ struct SetupLanes<16> {
 };
 
 // What the scalar loop after the lanes does with a lane: write its record
-// from the lanes, or set it up in Emitter::emit (too big for 32-bit lanes).
-inline constexpr std::int32_t kActionFast = 1, kActionScalar = 2;
+// from the lanes, set it up in Emitter::emit (too big for 32-bit lanes), or
+// clip it. Lanes without an action (0) are dropped or emit nothing.
+inline constexpr std::int32_t kActionFast = 1, kActionScalar = 2, kActionClip = 3;
 
 template <int L>
 struct FrontEnd {
@@ -277,6 +278,9 @@ struct FrontEnd {
   // in: the three window vertices of each lane as the vertex stage stores
   // them (x, y, z, q; 24.8 fixed point, then floats), copied whole
   alignas(64) ScreenVertex sa[L], sb[L], sc[L];
+  // in: the vertices' outcodes, with kInvalid in oa for an index out of
+  // range (its vertices are then vertex 0) or a lane past the end (zeros)
+  alignas(64) std::int32_t oa[L], ob[L], oc[L];
   // out, per lane: what to do with it (kAction*), and for kActionFast its
   // record, vertices 1 and 2 already swapped for a positive area (the
   // records of the other lanes hold garbage)
@@ -361,12 +365,16 @@ struct FrontEnd {
     return static_cast<unsigned>(r);
   }
 
-  // live: bit j set if lane j needs no clipping. Returns the lanes that
-  // need work in the scalar loop: kActionFast (records from the lanes) or
-  // kActionScalar (too big for 32-bit lanes: Emitter::emit).
-  [[gnu::always_inline]] unsigned run(unsigned live_bits, int width, int height, bool cull) {
+  // Returns the lanes that need work in the scalar loop (bit j for lane
+  // j), their action[j] saying which (kAction*).
+  [[gnu::always_inline]] unsigned run(int width, int height, bool cull) {
     const I bits = lane_bits();
-    const I live = (bits & static_cast<std::int32_t>(live_bits)) != 0;
+    const I o0 = load<I>(oa), o1 = load<I>(ob), o2 = load<I>(oc);
+    const I any = o0 | o1 | o2;
+    // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
+    const I keep = ((any & std::int32_t{kInvalid}) == 0) & ((o0 & o1 & o2 & kFrustumBits) == 0);
+    const I clipped = (any & kClipBits) != 0;
+    const I live = keep & ~clipped;  // needs no clipping
     // Lanes that are not live (clipped, skipped, past the end) compute on zeros.
     const I Ax = component<0>(sa) & live, Ay = component<1>(sa) & live;
     const I Bx0 = component<0>(sb) & live, By0 = component<1>(sb) & live;
@@ -416,7 +424,7 @@ struct FrontEnd {
     const I m = tiny & ((c00 & 1) | (c10 & 2) | (c01 & 4) | (c11 & 8));
     ok &= ~(tiny & (m == 0));  // a tiny piece covering no center is dropped
     const I emit = live & fast & ok;
-    const I act = (emit & kActionFast) | (live & ~fast & kActionScalar);
+    const I act = (emit & kActionFast) | (live & ~fast & kActionScalar) | (keep & clipped & kActionClip);
     store(action, act);
     store(swap, neg);
     // q and the depth plane: window depth is affine in screen space,
@@ -468,38 +476,31 @@ template <int L>
   FaceBatcher faces(in);
   const bool per_face = in.mode->face != nullptr;
   FrontEnd<L> fe;
-  glm::uvec3 idx[L];
   const ScreenVertex* screen = vb.screen.data();
   const std::uint8_t* outcode = vb.outcode.data();
 
   for (std::uint32_t t0 = tri_begin; t0 < tri_end && nverts > 0; t0 += L) {
     const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
     // The lanes' inputs, without a branch per lane: every lane's three
-    // window vertices (vertex 0 for an index out of range), and which lanes
-    // need no clipping (live) and which do (clip). Lanes that are neither
-    // (dropped, past n) are ignored.
-    unsigned live = 0, clip = 0;
+    // window vertices and outcodes (vertex 0 and kInvalid for an index out
+    // of range); the lanes classify them.
     for (int j = 0; j < n; ++j) {
       const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
-      idx[j] = v;
       const bool valid = std::max(v.x, std::max(v.y, v.z)) < nverts;
       const std::uint32_t ia = valid ? v.x : 0u, ib = valid ? v.y : 0u, ic = valid ? v.z : 0u;
-      const unsigned oc0 = outcode[ia], oc1 = outcode[ib], oc2 = outcode[ic];
-      const unsigned any = oc0 | oc1 | oc2;
-      // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
-      const bool keep = valid && (any & kInvalid) == 0 && (oc0 & oc1 & oc2 & kFrustumBits) == 0;
-      const bool clipped = (any & kClipBits) != 0;
-      live |= static_cast<unsigned>(keep && !clipped) << j;
-      clip |= static_cast<unsigned>(keep && clipped) << j;
+      fe.oa[j] = outcode[ia] | (valid ? 0 : std::int32_t{kInvalid}), fe.ob[j] = outcode[ib], fe.oc[j] = outcode[ic];
       fe.sa[j] = screen[ia], fe.sb[j] = screen[ib], fe.sc[j] = screen[ic];
     }
-    for (int j = n; j < L; ++j) fe.sa[j] = fe.sb[j] = fe.sc[j] = ScreenVertex{};
-    const unsigned todo = fe.run(live, in.viewport.width, in.viewport.height, in.cull_back_faces) | clip;
+    for (int j = n; j < L; ++j) {
+      fe.oa[j] = std::int32_t{kInvalid}, fe.ob[j] = fe.oc[j] = 0;
+      fe.sa[j] = fe.sb[j] = fe.sc[j] = ScreenVertex{};
+    }
+    const unsigned todo = fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
     // In lane order, so that the records keep the input order.
     for (unsigned bits = todo; bits != 0; bits &= bits - 1) {
       const int j = __builtin_ctz(bits);
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
-      const glm::uvec3 v = idx[j];
+      const glm::uvec3 v = mesh.triangles[t];
       bool emitted = true;
       emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
       if (fe.action[j] == kActionFast) {

@@ -485,9 +485,11 @@ template <int L>
     // window vertices and outcodes (vertex 0 and kInvalid for an index out
     // of range); the lanes classify them.
     for (int j = 0; j < n; ++j) {
-      const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
-      const bool valid = std::max(v.x, std::max(v.y, v.z)) < nverts;
-      const std::uint32_t ia = valid ? v.x : 0u, ib = valid ? v.y : 0u, ic = valid ? v.z : 0u;
+      // By value, and no std::max (it takes references): the indices stay in registers.
+      const glm::uvec3& tri = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
+      const std::uint32_t x = tri.x, y = tri.y, z = tri.z;
+      const bool valid = (x < nverts) & (y < nverts) & (z < nverts);
+      const std::uint32_t ia = valid ? x : 0u, ib = valid ? y : 0u, ic = valid ? z : 0u;
       fe.oa[j] = outcode[ia] | (valid ? 0 : std::int32_t{kInvalid}), fe.ob[j] = outcode[ib], fe.oc[j] = outcode[ic];
       fe.sa[j] = screen[ia], fe.sb[j] = screen[ib], fe.sc[j] = screen[ic];
     }

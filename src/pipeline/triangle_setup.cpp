@@ -300,24 +300,35 @@ struct FrontEnd {
   [[gnu::always_inline]] static I vmin(I a, I b) { return a < b ? a : b; }
   [[gnu::always_inline]] static I vmax(I a, I b) { return a < b ? b : a; }
 
-  // Component C (0 x, 1 y, 2 z, 3 q) of L ScreenVertex records, as one
-  // vector (two-source shuffles of the records' 4L words).
-  template <int C>
-  [[gnu::always_inline]] static I component(const ScreenVertex* s) {
-    static_assert(sizeof(ScreenVertex) == 16);
-    const I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
+  // The components of L ScreenVertex records (4L words in four vectors),
+  // transposed as 4 x 4 blocks within each 128-bit lane (the unpack
+  // instructions): unpack 32-bit words of rows (v0, v1) and (v2, v3), then
+  // 64-bit pairs of those. That leaves record k + (L/4) i at position
+  // 4k + i; a last permutation (none for L = 4) puts record j at j.
+  template <int Hi, std::size_t... E>
+  [[gnu::always_inline]] static I unpack32(I a, I b, std::index_sequence<E...>) {
+    return __builtin_shufflevector(a, b, int((E & 1) ? L : 0) + int(E & ~3u) + int((E & 3) >> 1) + 2 * Hi...);
+  }
+  template <int Hi, std::size_t... E>
+  [[gnu::always_inline]] static I unpack64(I a, I b, std::index_sequence<E...>) {
+    return __builtin_shufflevector(a, b, int((E & 2) ? L : 0) + int(E & ~3u) + int(E & 1) + 2 * Hi...);
+  }
+  template <std::size_t... J>
+  [[gnu::always_inline]] static I in_order(I a, std::index_sequence<J...>) {
     if constexpr (L == 4) {
-      return __builtin_shufflevector(__builtin_shufflevector(v0, v1, C, C + 4), __builtin_shufflevector(v2, v3, C, C + 4),
-                                     0, 1, 2, 3);
-    } else if constexpr (L == 8) {
-      return __builtin_shufflevector(__builtin_shufflevector(v0, v1, C, C + 4, C + 8, C + 12),
-                                     __builtin_shufflevector(v2, v3, C, C + 4, C + 8, C + 12), 0, 1, 2, 3, 4, 5, 6, 7);
+      return a;
     } else {
-      return __builtin_shufflevector(
-          __builtin_shufflevector(v0, v1, C, C + 4, C + 8, C + 12, C + 16, C + 20, C + 24, C + 28),
-          __builtin_shufflevector(v2, v3, C, C + 4, C + 8, C + 12, C + 16, C + 20, C + 24, C + 28), 0, 1, 2, 3, 4, 5, 6,
-          7, 8, 9, 10, 11, 12, 13, 14, 15);
+      return __builtin_shufflevector(a, a, int(4 * (J % (L / 4)) + J / (L / 4))...);
     }
+  }
+  [[gnu::always_inline]] static void components(const ScreenVertex* s, I& x, I& y, I& z, I& q) {
+    static_assert(sizeof(ScreenVertex) == 16 && offsetof(ScreenVertex, q) == 12);
+    const auto e = std::make_index_sequence<L>{};
+    const I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
+    const I lo01 = unpack32<0>(v0, v1, e), hi01 = unpack32<1>(v0, v1, e);
+    const I lo23 = unpack32<0>(v2, v3, e), hi23 = unpack32<1>(v2, v3, e);
+    x = in_order(unpack64<0>(lo01, lo23, e), e), y = in_order(unpack64<1>(lo01, lo23, e), e);
+    z = in_order(unpack64<0>(hi01, hi23, e), e), q = in_order(unpack64<1>(hi01, hi23, e), e);
   }
   [[gnu::always_inline]] static I lane_bits() {
     I b;
@@ -376,9 +387,9 @@ struct FrontEnd {
     const I clipped = (any & kClipBits) != 0;
     const I live = keep & ~clipped;  // needs no clipping
     // Lanes that are not live (clipped, skipped, past the end) compute on zeros.
-    const I Ax = component<0>(sa) & live, Ay = component<1>(sa) & live;
-    const I Bx0 = component<0>(sb) & live, By0 = component<1>(sb) & live;
-    const I Cx0 = component<0>(sc) & live, Cy0 = component<1>(sc) & live;
+    I ax, ay, az, aq, bx, by, bz, bq, cx, cy, cz, cq;
+    components(sa, ax, ay, az, aq), components(sb, bx, by, bz, bq), components(sc, cx, cy, cz, cq);
+    const I Ax = ax & live, Ay = ay & live, Bx0 = bx & live, By0 = by & live, Cx0 = cx & live, Cy0 = cy & live;
     const I xmin = vmin(vmin(Ax, Bx0), Cx0), xmax = vmax(vmax(Ax, Bx0), Cx0);
     const I ymin = vmin(vmin(Ay, By0), Cy0), ymax = vmax(vmax(Ay, By0), Cy0);
     const I zero = I{};
@@ -430,14 +441,14 @@ struct FrontEnd {
     // q and the depth plane: window depth is affine in screen space,
     // z = z0 + (E_1 (z1 - z0) + E_2 (z2 - z0)) / area, in double as in
     // Emitter::emit (the same IEEE operations lane by lane, so the same bits).
-    const I Bq0 = component<3>(sb), Cq0 = component<3>(sc);
-    const I Az = component<2>(sa) & emit, Bz0 = component<2>(sb) & emit, Cz0 = component<2>(sc) & emit;
+    const I Bq0 = bq, Cq0 = cq;
+    const I Az = az & emit, Bz0 = bz & emit, Cz0 = cz & emit;
     const I Bz = neg ? Cz0 : Bz0, Cz = neg ? Bz0 : Cz0;
     const I area = emit ? (neg ? (I)((U)zero - (U)ar) : ar) : zero + 1;  // 1 where not emitted: no division by 0
     const D inv_area = 1.0 / __builtin_convertvector(area, D);
-    const D az = __builtin_convertvector((F)Az, D);
-    const F dz1 = __builtin_convertvector((__builtin_convertvector((F)Bz, D) - az) * inv_area, F);
-    const F dz2 = __builtin_convertvector((__builtin_convertvector((F)Cz, D) - az) * inv_area, F);
+    const D z0 = __builtin_convertvector((F)Az, D);
+    const F dz1 = __builtin_convertvector((__builtin_convertvector((F)Bz, D) - z0) * inv_area, F);
+    const F dz2 = __builtin_convertvector((__builtin_convertvector((F)Cz, D) - z0) * inv_area, F);
     // The record's sixteen 32-bit words in TriSetup's order (float fields by
     // their bits); words 6, 7 and 14 pack x0 | y0 << 16, x1 | y1 << 16 and
     // top_left | wide << 8 | micro << 16, with wide = 0; word 15 is padding.
@@ -445,7 +456,7 @@ struct FrontEnd {
                   offsetof(TriSetup, y1) == 30 && offsetof(TriSetup, z0) == 32 && offsetof(TriSetup, q) == 44 &&
                   offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
                   offsetof(TriSetup, micro) == 58);
-    I w[16] = {Ax, Bx, Cx, Ay, By, Cy, X0 | (Y0 << 16), X1 | (Y1 << 16), Az, (I)dz1, (I)dz2, component<3>(sa),
+    I w[16] = {Ax, Bx, Cx, Ay, By, Cy, X0 | (Y0 << 16), X1 | (Y1 << 16), Az, (I)dz1, (I)dz2, aq,
                neg ? Cq0 : Bq0, neg ? Bq0 : Cq0, (tl0 & 1) | (tl1 & 2) | (tl2 & 4) | (m << 16), zero};
     store_records(w);
     return or_lanes((act != 0) & bits);  // bit j where lane j has an action (act is a code, not a mask)

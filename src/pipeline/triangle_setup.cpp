@@ -480,6 +480,7 @@ template <int L>
   out.back.clear();
   out.clipped = 0;
   const bool two_sided = in.two_sided != TwoSided::off;
+  const bool auto_sided = in.two_sided == TwoSided::automatic;  // (tested here too: v then stays in registers)
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
@@ -492,12 +493,13 @@ template <int L>
 
   for (std::uint32_t t0 = tri_begin; t0 < tri_end && nverts > 0; t0 += L) {
     const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
+    const glm::uvec3* tris = mesh.triangles.data() + t0;
     // The lanes' inputs, without a branch per lane: every lane's three
     // window vertices and outcodes (vertex 0 and kInvalid for an index out
     // of range); the lanes classify them.
     for (int j = 0; j < n; ++j) {
       // By value, and no std::max (it takes references): the indices stay in registers.
-      const glm::uvec3& tri = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
+      const glm::uvec3& tri = tris[j];
       const std::uint32_t x = tri.x, y = tri.y, z = tri.z;
       const bool valid = (x < nverts) & (y < nverts) & (z < nverts);
       const std::uint32_t ia = valid ? x : 0u, ib = valid ? y : 0u, ic = valid ? z : 0u;
@@ -513,9 +515,9 @@ template <int L>
     for (unsigned bits = todo; bits != 0; bits &= bits - 1) {
       const int j = __builtin_ctz(bits);
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
-      const glm::uvec3 v = mesh.triangles[t];
+      const glm::uvec3 v = tris[j];
       bool emitted = true;
-      emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
+      emitter.flip = auto_sided && normals_oppose_winding(in, v);  // false unless two-sided automatic
       if (fe.action[j] == kActionFast) {
         const bool swapped = fe.swap[j] != 0;
         append_record(out, used, fe.rec[j], stream);

@@ -321,14 +321,21 @@ struct FrontEnd {
       return __builtin_shufflevector(a, a, int(4 * (J % (L / 4)) + J / (L / 4))...);
     }
   }
+  // Rows v0..v3 become o0..o3 with o_m[4k + i] = v_i[4k + m]: each 4 x 4
+  // block of 32-bit words within a 128-bit lane transposed.
+  [[gnu::always_inline]] static void transpose4(I& v0, I& v1, I& v2, I& v3) {
+    const auto e = std::make_index_sequence<L>{};
+    const I lo01 = unpack32<0>(v0, v1, e), hi01 = unpack32<1>(v0, v1, e);
+    const I lo23 = unpack32<0>(v2, v3, e), hi23 = unpack32<1>(v2, v3, e);
+    v0 = unpack64<0>(lo01, lo23, e), v1 = unpack64<1>(lo01, lo23, e);
+    v2 = unpack64<0>(hi01, hi23, e), v3 = unpack64<1>(hi01, hi23, e);
+  }
   [[gnu::always_inline]] static void components(const ScreenVertex* s, I& x, I& y, I& z, I& q) {
     static_assert(sizeof(ScreenVertex) == 16 && offsetof(ScreenVertex, q) == 12);
     const auto e = std::make_index_sequence<L>{};
-    const I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
-    const I lo01 = unpack32<0>(v0, v1, e), hi01 = unpack32<1>(v0, v1, e);
-    const I lo23 = unpack32<0>(v2, v3, e), hi23 = unpack32<1>(v2, v3, e);
-    x = in_order(unpack64<0>(lo01, lo23, e), e), y = in_order(unpack64<1>(lo01, lo23, e), e);
-    z = in_order(unpack64<0>(hi01, hi23, e), e), q = in_order(unpack64<1>(hi01, hi23, e), e);
+    I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
+    transpose4(v0, v1, v2, v3);
+    x = in_order(v0, e), y = in_order(v1, e), z = in_order(v2, e), q = in_order(v3, e);
   }
   [[gnu::always_inline]] static I lane_bits() {
     I b;
@@ -358,12 +365,17 @@ struct FrontEnd {
     if constexpr (2 * B < L) transpose<2 * B>(r);
   }
   // Word k of lane j's record is w[k][j]: the 16 x L words transposed in
-  // 16 / L square blocks, lane j's row of block b stored at word b L of rec[j].
+  // 16 / L square blocks, lane j's row of block b stored at word b L of
+  // rec[j]. Within a block, transpose4 on each four rows leaves row 4g + m
+  // holding, in its 128-bit lane k, words 4g..4g+3 of lane 4k + m; the block
+  // exchanges of 128-bit lanes (transpose<4>, for L > 4) then swap g and k.
   [[gnu::always_inline]] void store_records(I (&w)[16]) {
 #pragma GCC unroll 4
     for (int b = 0; b < 16 / L; ++b) {
       I* r = w + b * L;
-      transpose<1>(r);
+#pragma GCC unroll 4
+      for (int g = 0; g < L / 4; ++g) transpose4(r[4 * g], r[4 * g + 1], r[4 * g + 2], r[4 * g + 3]);
+      if constexpr (L > 4) transpose<4>(r);
 #pragma GCC unroll 16
       for (int j = 0; j < L; ++j) std::memcpy(reinterpret_cast<char*>(&rec[j]) + 4 * b * L, &r[j], sizeof(I));
     }

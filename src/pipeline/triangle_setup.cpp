@@ -453,7 +453,6 @@ struct FrontEnd {
     // q and the depth plane: window depth is affine in screen space,
     // z = z0 + (E_1 (z1 - z0) + E_2 (z2 - z0)) / area, in double as in
     // Emitter::emit (the same IEEE operations lane by lane, so the same bits).
-    const I Bq0 = bq, Cq0 = cq;
     const I Az = az & emit, Bz0 = bz & emit, Cz0 = cz & emit;
     const I Bz = neg ? Cz0 : Bz0, Cz = neg ? Bz0 : Cz0;
     const I area = emit ? (neg ? (I)((U)zero - (U)ar) : ar) : zero + 1;  // 1 where not emitted: no division by 0
@@ -469,7 +468,7 @@ struct FrontEnd {
                   offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
                   offsetof(TriSetup, micro) == 58);
     I w[16] = {Ax, Bx, Cx, Ay, By, Cy, X0 | (Y0 << 16), X1 | (Y1 << 16), Az, (I)dz1, (I)dz2, aq,
-               neg ? Cq0 : Bq0, neg ? Bq0 : Cq0, (tl0 & 1) | (tl1 & 2) | (tl2 & 4) | (m << 16), zero};
+               neg ? cq : bq, neg ? bq : cq, (tl0 & 1) | (tl1 & 2) | (tl2 & 4) | (m << 16), zero};
     store_records(w);
     return or_lanes((act != 0) & bits);  // bit j where lane j has an action (act is a code, not a mask)
   }

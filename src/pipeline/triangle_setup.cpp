@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstddef>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -244,47 +245,163 @@ template <>
 struct SetupLanes<4> {
   typedef std::int32_t I __attribute__((vector_size(16)));
   typedef std::uint32_t U __attribute__((vector_size(16)));
+  typedef float F __attribute__((vector_size(16)));
+  typedef double D __attribute__((vector_size(32)));
 };
 template <>
 struct SetupLanes<8> {
   typedef std::int32_t I __attribute__((vector_size(32)));
   typedef std::uint32_t U __attribute__((vector_size(32)));
+  typedef float F __attribute__((vector_size(32)));
+  typedef double D __attribute__((vector_size(64)));
 };
 template <>
 struct SetupLanes<16> {
   typedef std::int32_t I __attribute__((vector_size(64)));
   typedef std::uint32_t U __attribute__((vector_size(64)));
+  typedef float F __attribute__((vector_size(64)));
+  typedef double D __attribute__((vector_size(128)));
 };
+
+// What the scalar loop after the lanes does with a lane: write its record
+// from the lanes, set it up in Emitter::emit (too big for 32-bit lanes), or
+// clip it. Lanes without an action (0) are dropped or emit nothing.
+inline constexpr std::int32_t kActionFast = 1, kActionScalar = 2, kActionClip = 3;
 
 template <int L>
 struct FrontEnd {
   using I = typename SetupLanes<L>::I;
   using U = typename SetupLanes<L>::U;
+  using F = typename SetupLanes<L>::F;
+  using D = typename SetupLanes<L>::D;
 
-  // in: window positions of the three vertices (24.8 fixed point)
-  alignas(64) std::int32_t ax[L], ay[L], bx[L], by[L], cx[L], cy[L];
-  // out, per lane
-  alignas(64) std::int32_t fast[L];    // -1: the results below are exact for this lane
-  alignas(64) std::int32_t accept[L];  // -1: emit it (only meaningful where fast)
-  alignas(64) std::int32_t swap[L];    // -1: vertices 1 and 2 swapped for a positive area
-  alignas(64) std::int32_t area[L], x0[L], x1[L], y0[L], y1[L], top_left[L], micro[L];
+  // in: the three window vertices of each lane as the vertex stage stores
+  // them (x, y, z, q; 24.8 fixed point, then floats), copied whole
+  alignas(64) ScreenVertex sa[L], sb[L], sc[L];
+  // in: the vertices' outcodes, with kInvalid in oa for an index out of
+  // range (its vertices are then vertex 0) or a lane past the end (zeros)
+  alignas(64) std::int32_t oa[L], ob[L], oc[L];
+  // out, per lane: what to do with it (kAction*), and for kActionFast its
+  // record, vertices 1 and 2 already swapped for a positive area (the
+  // records of the other lanes hold garbage)
+  alignas(64) std::int32_t action[L], swap[L];
+  alignas(64) TriSetup rec[L];
 
-  template <class V>
-  [[gnu::always_inline]] static V load(const std::int32_t* p) {
+  template <class V, class T>
+  [[gnu::always_inline]] static V load(const T* p) {
     V v;
     std::memcpy(&v, p, sizeof v);
     return v;
   }
-  template <class V>
-  [[gnu::always_inline]] static void store(std::int32_t* p, const V& v) {
+  template <class V, class T>
+  [[gnu::always_inline]] static void store(T* p, const V& v) {
     std::memcpy(p, &v, sizeof v);
   }
   [[gnu::always_inline]] static I vmin(I a, I b) { return a < b ? a : b; }
   [[gnu::always_inline]] static I vmax(I a, I b) { return a < b ? b : a; }
 
-  [[gnu::always_inline]] void run(int width, int height, bool cull) {
-    const I Ax = load<I>(ax), Ay = load<I>(ay), Bx0 = load<I>(bx), By0 = load<I>(by), Cx0 = load<I>(cx),
-            Cy0 = load<I>(cy);
+  // The components of L ScreenVertex records (4L words in four vectors),
+  // transposed as 4 x 4 blocks within each 128-bit lane (the unpack
+  // instructions): unpack 32-bit words of rows (v0, v1) and (v2, v3), then
+  // 64-bit pairs of those. That leaves record k + (L/4) i at position
+  // 4k + i; a last permutation (none for L = 4) puts record j at j.
+  template <int Hi, std::size_t... E>
+  [[gnu::always_inline]] static I unpack32(I a, I b, std::index_sequence<E...>) {
+    return __builtin_shufflevector(a, b, int((E & 1) ? L : 0) + int(E & ~3u) + int((E & 3) >> 1) + 2 * Hi...);
+  }
+  template <int Hi, std::size_t... E>
+  [[gnu::always_inline]] static I unpack64(I a, I b, std::index_sequence<E...>) {
+    return __builtin_shufflevector(a, b, int((E & 2) ? L : 0) + int(E & ~3u) + int(E & 1) + 2 * Hi...);
+  }
+  template <std::size_t... J>
+  [[gnu::always_inline]] static I in_order(I a, std::index_sequence<J...>) {
+    if constexpr (L == 4) {
+      return a;
+    } else {
+      return __builtin_shufflevector(a, a, int(4 * (J % (L / 4)) + J / (L / 4))...);
+    }
+  }
+  // Rows v0..v3 become o0..o3 with o_m[4k + i] = v_i[4k + m]: each 4 x 4
+  // block of 32-bit words within a 128-bit lane transposed.
+  [[gnu::always_inline]] static void transpose4(I& v0, I& v1, I& v2, I& v3) {
+    const auto e = std::make_index_sequence<L>{};
+    const I lo01 = unpack32<0>(v0, v1, e), hi01 = unpack32<1>(v0, v1, e);
+    const I lo23 = unpack32<0>(v2, v3, e), hi23 = unpack32<1>(v2, v3, e);
+    v0 = unpack64<0>(lo01, lo23, e), v1 = unpack64<1>(lo01, lo23, e);
+    v2 = unpack64<0>(hi01, hi23, e), v3 = unpack64<1>(hi01, hi23, e);
+  }
+  [[gnu::always_inline]] static void components(const ScreenVertex* s, I& x, I& y, I& z, I& q) {
+    static_assert(sizeof(ScreenVertex) == 16 && offsetof(ScreenVertex, q) == 12);
+    const auto e = std::make_index_sequence<L>{};
+    I v0 = load<I>(s), v1 = load<I>(s + L / 4), v2 = load<I>(s + L / 2), v3 = load<I>(s + 3 * L / 4);
+    transpose4(v0, v1, v2, v3);
+    x = in_order(v0, e), y = in_order(v1, e), z = in_order(v2, e), q = in_order(v3, e);
+  }
+  [[gnu::always_inline]] static I lane_bits() {
+    I b;
+    for (int j = 0; j < L; ++j) b[j] = 1 << j;
+    return b;
+  }
+  // Transposition by exchanging off-diagonal blocks of B lanes between rows
+  // i and i + B (i & B == 0): lo keeps row i's lanes j & B == 0 and takes
+  // row i+B's lanes j - B for the others; hi the complement.
+  template <int B, std::size_t... J>
+  [[gnu::always_inline]] static I pick_lo(I a, I b, std::index_sequence<J...>) {
+    return __builtin_shufflevector(a, b, ((J & B) == 0 ? int(J) : int(L + J - B))...);
+  }
+  template <int B, std::size_t... J>
+  [[gnu::always_inline]] static I pick_hi(I a, I b, std::index_sequence<J...>) {
+    return __builtin_shufflevector(a, b, ((J & B) == 0 ? int(J + B) : int(L + J))...);
+  }
+  template <int B>
+  [[gnu::always_inline]] static void transpose(I* r) {
+#pragma GCC unroll 16
+    for (int i = 0; i < L; ++i) {
+      if (i & B) continue;
+      const I lo = pick_lo<B>(r[i], r[i + B], std::make_index_sequence<L>{});
+      const I hi = pick_hi<B>(r[i], r[i + B], std::make_index_sequence<L>{});
+      r[i] = lo, r[i + B] = hi;
+    }
+    if constexpr (2 * B < L) transpose<2 * B>(r);
+  }
+  // Word k of lane j's record is w[k][j]: the 16 x L words transposed in
+  // 16 / L square blocks, lane j's row of block b stored at word b L of
+  // rec[j]. Within a block, transpose4 on each four rows leaves row 4g + m
+  // holding, in its 128-bit lane k, words 4g..4g+3 of lane 4k + m; the block
+  // exchanges of 128-bit lanes (transpose<4>, for L > 4) then swap g and k.
+  [[gnu::always_inline]] void store_records(I (&w)[16]) {
+#pragma GCC unroll 4
+    for (int b = 0; b < 16 / L; ++b) {
+      I* r = w + b * L;
+#pragma GCC unroll 4
+      for (int g = 0; g < L / 4; ++g) transpose4(r[4 * g], r[4 * g + 1], r[4 * g + 2], r[4 * g + 3]);
+      if constexpr (L > 4) transpose<4>(r);
+#pragma GCC unroll 16
+      for (int j = 0; j < L; ++j) std::memcpy(reinterpret_cast<char*>(&rec[j]) + 4 * b * L, &r[j], sizeof(I));
+    }
+  }
+  [[gnu::always_inline]] static unsigned or_lanes(I v) {
+    std::int32_t a[L];
+    store(a, v);
+    std::int32_t r = 0;
+    for (int j = 0; j < L; ++j) r |= a[j];
+    return static_cast<unsigned>(r);
+  }
+
+  // Returns the lanes that need work in the scalar loop (bit j for lane
+  // j), their action[j] saying which (kAction*).
+  [[gnu::always_inline]] unsigned run(int width, int height, bool cull) {
+    const I bits = lane_bits();
+    const I o0 = load<I>(oa), o1 = load<I>(ob), o2 = load<I>(oc);
+    const I any = o0 | o1 | o2;
+    // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
+    const I keep = ((any & std::int32_t{kInvalid}) == 0) & ((o0 & o1 & o2 & kFrustumBits) == 0);
+    const I clipped = (any & kClipBits) != 0;
+    const I live = keep & ~clipped;  // needs no clipping
+    // Lanes that are not live (clipped, skipped, past the end) compute on zeros.
+    I ax, ay, az, aq, bx, by, bz, bq, cx, cy, cz, cq;
+    components(sa, ax, ay, az, aq), components(sb, bx, by, bz, bq), components(sc, cx, cy, cz, cq);
+    const I Ax = ax & live, Ay = ay & live, Bx0 = bx & live, By0 = by & live, Cx0 = cx & live, Cy0 = cy & live;
     const I xmin = vmin(vmin(Ax, Bx0), Cx0), xmax = vmax(vmax(Ax, Bx0), Cx0);
     const I ymin = vmin(vmin(Ay, By0), Cy0), ymax = vmax(vmax(Ay, By0), Cy0);
     const I zero = I{};
@@ -294,7 +411,7 @@ struct FrontEnd {
     const I Y0 = vmax((ymin - kHalfPixel + kSubpixel - 1) >> kSubpixelBits, zero);
     const I Y1 = vmin((ymax - kHalfPixel) >> kSubpixelBits, zero + (height - 1));
     const I ext = vmax(xmax - xmin, ymax - ymin);
-    store(fast, ext <= 30000);
+    const I fast = ext <= 30000;
     // Coordinates and their differences fit easily (|x| < 2^25 within the
     // guard band); products and their sums are formed in wrapping unsigned
     // lanes: exact where `fast` holds, and free of signed overflow (undefined
@@ -329,42 +446,33 @@ struct FrontEnd {
     const I c11 = wide_x & wide_y & ((add(add(E0, sx0), sy0) | add(add(E1, sx1), sy1) | add(add(E2, sx2), sy2)) >= 0);
     const I m = tiny & ((c00 & 1) | (c10 & 2) | (c01 & 4) | (c11 & 8));
     ok &= ~(tiny & (m == 0));  // a tiny piece covering no center is dropped
-    store(accept, ok);
+    const I emit = live & fast & ok;
+    const I act = (emit & kActionFast) | (live & ~fast & kActionScalar) | (keep & clipped & kActionClip);
+    store(action, act);
     store(swap, neg);
-    store(area, neg ? (I)((U)zero - (U)ar) : ar);
-    store(x0, X0), store(x1, X1), store(y0, Y0), store(y1, Y1);
-    store(top_left, (tl0 & 1) | (tl1 & 2) | (tl2 & 4));
-    store(micro, m);
+    // q and the depth plane: window depth is affine in screen space,
+    // z = z0 + (E_1 (z1 - z0) + E_2 (z2 - z0)) / area, in double as in
+    // Emitter::emit (the same IEEE operations lane by lane, so the same bits).
+    const I Az = az & emit, Bz0 = bz & emit, Cz0 = cz & emit;
+    const I Bz = neg ? Cz0 : Bz0, Cz = neg ? Bz0 : Cz0;
+    const I area = emit ? (neg ? (I)((U)zero - (U)ar) : ar) : zero + 1;  // 1 where not emitted: no division by 0
+    const D inv_area = 1.0 / __builtin_convertvector(area, D);
+    const D z0 = __builtin_convertvector((F)Az, D);
+    const F dz1 = __builtin_convertvector((__builtin_convertvector((F)Bz, D) - z0) * inv_area, F);
+    const F dz2 = __builtin_convertvector((__builtin_convertvector((F)Cz, D) - z0) * inv_area, F);
+    // The record's sixteen 32-bit words in TriSetup's order (float fields by
+    // their bits); words 6, 7 and 14 pack x0 | y0 << 16, x1 | y1 << 16 and
+    // top_left | wide << 8 | micro << 16, with wide = 0; word 15 is padding.
+    static_assert(offsetof(TriSetup, x0) == 24 && offsetof(TriSetup, y0) == 26 && offsetof(TriSetup, x1) == 28 &&
+                  offsetof(TriSetup, y1) == 30 && offsetof(TriSetup, z0) == 32 && offsetof(TriSetup, q) == 44 &&
+                  offsetof(TriSetup, top_left) == 56 && offsetof(TriSetup, wide) == 57 &&
+                  offsetof(TriSetup, micro) == 58);
+    I w[16] = {Ax, Bx, Cx, Ay, By, Cy, X0 | (Y0 << 16), X1 | (Y1 << 16), Az, (I)dz1, (I)dz2, aq,
+               neg ? cq : bq, neg ? bq : cq, (tl0 & 1) | (tl1 & 2) | (tl2 & 4) | (m << 16), zero};
+    store_records(w);
+    return or_lanes((act != 0) & bits);  // bit j where lane j has an action (act is a code, not a mask)
   }
 };
-
-// Lane j of a FrontEnd that accepted it, as Emitter::emit would set it up.
-template <int L>
-[[gnu::always_inline]] inline void emit_lane(const FrontEnd<L>& f, int j, const ScreenVertex& a, const ScreenVertex& b0,
-                                             const ScreenVertex& c0, glm::uvec3 idx, std::uint32_t tri,
-                                             SetupChunk& out, std::size_t& used, bool stream, int two_sided) {
-  const bool swapped = f.swap[j] != 0;
-  const ScreenVertex& b = swapped ? c0 : b0;
-  const ScreenVertex& c = swapped ? b0 : c0;
-  TriSetup t;
-  t.X[0] = a.x, t.X[1] = b.x, t.X[2] = c.x;
-  t.Y[0] = a.y, t.Y[1] = b.y, t.Y[2] = c.y;
-  t.q[0] = a.q, t.q[1] = b.q, t.q[2] = c.q;
-  t.x0 = static_cast<std::uint16_t>(f.x0[j]), t.x1 = static_cast<std::uint16_t>(f.x1[j]);
-  t.y0 = static_cast<std::uint16_t>(f.y0[j]), t.y1 = static_cast<std::uint16_t>(f.y1[j]);
-  t.top_left = static_cast<std::uint8_t>(f.top_left[j]);
-  t.wide = 0;
-  t.micro = static_cast<std::uint8_t>(f.micro[j]);
-  const double inv_area = 1.0 / static_cast<double>(f.area[j]);
-  t.z0 = a.z;
-  t.dz1 = static_cast<float>((static_cast<double>(b.z) - a.z) * inv_area);
-  t.dz2 = static_cast<float>((static_cast<double>(c.z) - a.z) * inv_area);
-  out.refs.push_back({{idx.x, swapped ? idx.z : idx.y, swapped ? idx.y : idx.z}, tri, kNoRemap});
-  // two_sided: -1 off, else whether the normals oppose the winding; a
-  // piece is back-facing when its vertices did not need swapping.
-  if (two_sided >= 0) out.back.push_back(static_cast<std::uint8_t>(!swapped != (two_sided != 0)));
-  append_record(out, used, t, stream);
-}
 
 // One chunk: clip, set up and bin its triangles, L at a time. Compiled once
 // per instruction set (below), like the raster and shading kernels; integer
@@ -383,6 +491,7 @@ template <int L>
   out.back.clear();
   out.clipped = 0;
   const bool two_sided = in.two_sided != TwoSided::off;
+  const bool auto_sided = in.two_sided == TwoSided::automatic;  // (tested here too: v then stays in registers)
   const Mesh& mesh = *in.mesh;
   const VertexBuffers& vb = *in.vb;
   const std::size_t nverts = mesh.positions.size();
@@ -390,58 +499,51 @@ template <int L>
   FaceBatcher faces(in);
   const bool per_face = in.mode->face != nullptr;
   FrontEnd<L> fe;
-  std::uint8_t kind[L];  // 0 skip, 1 no clipping needed, 2 clip
-  glm::uvec3 idx[L];
+  const ScreenVertex* screen = vb.screen.data();
+  const std::uint8_t* outcode = vb.outcode.data();
 
-  for (std::uint32_t t0 = tri_begin; t0 < tri_end; t0 += L) {
+  for (std::uint32_t t0 = tri_begin; t0 < tri_end && nverts > 0; t0 += L) {
     const int n = static_cast<int>(std::min<std::uint32_t>(L, tri_end - t0));
-    // The lanes' inputs: window positions of the triangles that need no
-    // clipping (kind 1), zeros in every other lane (skipped, clipped, past n).
+    const glm::uvec3* tris = mesh.triangles.data() + t0;
+    // The lanes' inputs, without a branch per lane: every lane's three
+    // window vertices and outcodes (vertex 0 and kInvalid for an index out
+    // of range); the lanes classify them.
     for (int j = 0; j < n; ++j) {
-      const glm::uvec3 v = mesh.triangles[t0 + static_cast<std::uint32_t>(j)];
-      idx[j] = v;
-      std::uint8_t k = 0;
-      if (std::max(v.x, std::max(v.y, v.z)) < nverts) {
-        const unsigned oc0 = vb.outcode[v.x], oc1 = vb.outcode[v.y], oc2 = vb.outcode[v.z];
-        const unsigned any = oc0 | oc1 | oc2;
-        // Dropped: a NaN or infinite vertex, or all three outside the same frustum plane.
-        const bool drop = (any & kInvalid) != 0 || (oc0 & oc1 & oc2 & kFrustumBits) != 0;
-        k = drop ? 0 : ((any & kClipBits) != 0 ? 2 : 1);
-      }
-      kind[j] = k;
-      if (k == 1) {
-        const ScreenVertex &a = vb.screen[v.x], &b = vb.screen[v.y], &c = vb.screen[v.z];
-        fe.ax[j] = a.x, fe.ay[j] = a.y, fe.bx[j] = b.x, fe.by[j] = b.y, fe.cx[j] = c.x, fe.cy[j] = c.y;
-      } else {
-        fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
-      }
+      // By value, and no std::max (it takes references): the indices stay in registers.
+      const glm::uvec3& tri = tris[j];
+      const std::uint32_t x = tri.x, y = tri.y, z = tri.z;
+      const bool valid = (x < nverts) & (y < nverts) & (z < nverts);
+      const std::uint32_t ia = valid ? x : 0u, ib = valid ? y : 0u, ic = valid ? z : 0u;
+      fe.oa[j] = outcode[ia] | (valid ? 0 : std::int32_t{kInvalid}), fe.ob[j] = outcode[ib], fe.oc[j] = outcode[ic];
+      fe.sa[j] = screen[ia], fe.sb[j] = screen[ib], fe.sc[j] = screen[ic];
     }
     for (int j = n; j < L; ++j) {
-      kind[j] = 0;
-      fe.ax[j] = fe.ay[j] = fe.bx[j] = fe.by[j] = fe.cx[j] = fe.cy[j] = 0;
+      fe.oa[j] = std::int32_t{kInvalid}, fe.ob[j] = fe.oc[j] = 0;
+      fe.sa[j] = fe.sb[j] = fe.sc[j] = ScreenVertex{};
     }
-    fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
-    for (int j = 0; j < n; ++j) {
-      if (kind[j] == 0) continue;
+    const unsigned todo = fe.run(in.viewport.width, in.viewport.height, in.cull_back_faces);
+    // In lane order, so that the records keep the input order.
+    for (unsigned bits = todo; bits != 0; bits &= bits - 1) {
+      const int j = __builtin_ctz(bits);
       const std::uint32_t t = t0 + static_cast<std::uint32_t>(j);
-      const glm::uvec3 v = idx[j];
-      bool emitted = false;
-      emitter.flip = normals_oppose_winding(in, v);  // false unless two-sided automatic
-      if (kind[j] == 1) {
-        if (fe.fast[j]) {
-          emitted = fe.accept[j] != 0;
-          if (emitted)
-            emit_lane(fe, j, vb.screen[v.x], vb.screen[v.y], vb.screen[v.z], v, t, out, used, stream,
-                      two_sided ? int{emitter.flip} : -1);
-        } else {
-          ScreenVertex s[3] = {vb.screen[v.x], vb.screen[v.y], vb.screen[v.z]};
-          std::uint32_t verts[3] = {v.x, v.y, v.z};
-          emitted = emitter.emit(s, verts, t, nullptr);
-        }
+      const glm::uvec3 v = tris[j];
+      bool emitted = true;
+      emitter.flip = auto_sided && normals_oppose_winding(in, v);  // false unless two-sided automatic
+      if (fe.action[j] == kActionFast) {
+        const bool swapped = fe.swap[j] != 0;
+        append_record(out, used, fe.rec[j], stream);
+        out.refs.push_back({{v.x, swapped ? v.z : v.y, swapped ? v.y : v.z}, t, kNoRemap});
+        // A piece is back-facing when its vertices did not need swapping.
+        if (two_sided) out.back.push_back(static_cast<std::uint8_t>(!swapped != emitter.flip));
+      } else if (fe.action[j] == kActionScalar) {
+        ScreenVertex s[3] = {screen[v.x], screen[v.y], screen[v.z]};
+        std::uint32_t verts[3] = {v.x, v.y, v.z};
+        emitted = emitter.emit(s, verts, t, nullptr);
       } else {
+        emitted = false;
         ++out.clipped;
         const std::uint8_t planes =
-            static_cast<std::uint8_t>((vb.outcode[v.x] | vb.outcode[v.y] | vb.outcode[v.z]) & kClipBits);
+            static_cast<std::uint8_t>((outcode[v.x] | outcode[v.y] | outcode[v.z]) & kClipBits);
         const glm::vec4 cv[3] = {clip_position(mesh, vb, v.x), clip_position(mesh, vb, v.y), clip_position(mesh, vb, v.z)};
         ClipPolygon poly;
         clip_triangle(cv, planes, in.viewport, poly);

@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -156,10 +158,14 @@ TEST_F(CliLimits, LimitFlagsAreParsedStrictly) {
 }
 
 // SIGKILL at many points of a big render: the target is either absent or a
-// complete image of the right size, never a truncated one, and no temporary
-// file is left next to it (the writer uses an unnamed O_TMPFILE, linked in
-// only when complete). With an older image already there, it is either the
-// old one or the new one.
+// complete image of the right size, never a truncated one. Without an older
+// image no other file is ever left (the writer fills an unnamed O_TMPFILE
+// and links it in as the target only when complete). With an older image it
+// is either the old one or the new one; replacing needs a rename from a
+// temporary name, and a kill in the microseconds between linking that name
+// and the rename leaves it beside the untouched old image, holding the
+// complete new one (no system call can replace a file with an unnamed one):
+// that case is accepted only in that form, and counted.
 TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
   const std::string target = p("big.pfm"), old = p("old.keep");
   const std::vector<std::string> args = {"render", "--size", "1600x1600", "--threads", "2", "-o", target};
@@ -169,20 +175,35 @@ TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
   const auto full_size = fs::file_size(target);
   ASSERT_GT(full_size, 1600u * 1600u * 12u);
   fs::rename(target, old);
+  const auto same_bytes = [](const std::string& a, const std::string& b) {
+    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(fa), {}) == std::string(std::istreambuf_iterator<char>(fb), {});
+  };
+  int leftovers = 0;
   auto check = [&](double at, bool had_old) {
     SCOPED_TRACE("killed at " + std::to_string(at) + " s of " + std::to_string(full.seconds));
     std::vector<std::string> entries;
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path() != old) entries.push_back(e.path().filename().string());
+      if (e.path() != old && e.path() != target) entries.push_back(e.path().filename().string());
     if (!fs::exists(target)) {
       EXPECT_FALSE(had_old) << "the old image was removed";
       EXPECT_TRUE(entries.empty()) << "left behind: " << entries.front();
       return;
     }
-    EXPECT_EQ(entries, std::vector<std::string>{"big.pfm"}) << "a temporary file was left behind";
     EXPECT_EQ(fs::file_size(target), full_size) << "truncated image at the target path";
     const shadelab::Image img = shadelab::read_image(target);  // throws if malformed
     EXPECT_EQ(img.width, 1600);
+    if (entries.empty()) return;
+    // Only the window between linkat and rename, replacing an older image.
+    ASSERT_TRUE(had_old) << "left behind with no older image: " << entries.front();
+    ASSERT_EQ(entries.size(), 1u) << "more than one file left behind";
+    const std::string left = p(entries.front());
+    EXPECT_EQ(entries.front().rfind(".big.pfm.", 0), 0u) << "unexpected file " << entries.front();
+    EXPECT_TRUE(same_bytes(target, old)) << "a temporary file beside a target that is not the old image";
+    EXPECT_EQ(fs::file_size(left), full_size) << "the temporary file left behind is truncated";
+    EXPECT_EQ(shadelab::read_image(left).width, 1600);
+    ++leftovers;
+    fs::remove(left);
   };
   for (double f : {0.2, 0.5, 0.8, 0.9, 0.95, 0.99}) {
     const double at = f * full.seconds;
@@ -193,6 +214,9 @@ TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
     run_cli(args, 120.0, at);
     check(at, true);
   }
+  if (leftovers > 0)
+    std::printf("  NOTE: %d of 6 kills of a replacing render landed between linkat and rename (complete file left)\n",
+                leftovers);
 }
 
 }  // namespace

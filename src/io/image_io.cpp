@@ -552,16 +552,22 @@ void write_file_atomic(const std::string& path, const void* bytes, std::size_t s
   };
 
   // First choice: an unnamed O_TMPFILE in the target's folder that only gets
-  // a (temporary) name once it is complete, so a kill at any point while
-  // writing, SIGKILL included, leaves no file at all. Then rename as below.
-  // Falls back to a named temporary file where the kernel or the file system
-  // has no O_TMPFILE, or /proc is missing for linkat.
+  // a name once it is complete, so a kill at any point while writing,
+  // SIGKILL included, leaves no file at all. A new target is that name
+  // (linkat is atomic: nothing else is ever visible). An existing target
+  // can only be replaced by rename, so the file is linked under a temporary
+  // name first: a SIGKILL in the microseconds between linkat and rename
+  // leaves that temporary name, holding the complete new file, beside the
+  // untouched old one; no interface closes that window (linkat cannot
+  // replace). Falls back to a named temporary file where the kernel or the
+  // file system has no O_TMPFILE, or /proc is missing for linkat.
   {
     Fd fd(::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666));
     if (fd.get() >= 0) {
       const char* what = nullptr;
       if (const int err = fill(fd.get(), &what)) fail_write(path, what, err);  // ~Fd closes: the data vanishes
       const std::string proc = "/proc/self/fd/" + std::to_string(fd.get());
+      if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, path.c_str(), AT_SYMLINK_FOLLOW) == 0) return;
       static thread_local std::mt19937_64 rng{std::random_device{}() ^ static_cast<std::uint64_t>(::getpid())};
       static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
       for (int attempt = 0; attempt < 100; ++attempt) {

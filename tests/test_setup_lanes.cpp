@@ -4,13 +4,17 @@
 // against an independent 64-bit evaluation written in the test, for every
 // instruction-set variant, on random triangles from sub-pixel slivers to
 // ~400 pixels (both sides of the threshold), both windings, culling on and
-// off: every field of every record, and exactly the triangles setup must
-// keep (a non-empty box of pixel centers; for boxes of at most 2x2 centers,
-// at least one covered).
+// off, vertices with w != 1 (so that q and depth vary), dropped triangles (a
+// NaN vertex, an index out of range) mixed into the lane groups: every field
+// of every record, and exactly the triangles setup must keep (a non-empty box
+// of pixel centers; for boxes of at most 2x2 centers, at least one covered).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 #include <vector>
@@ -28,8 +32,15 @@ struct Expected {
   std::uint32_t v[3];
   int x0, y0, x1, y1;
   std::uint8_t top_left = 0, micro = 0;
+  float z0 = 0, dz1 = 0, dz2 = 0, q[3] = {0, 0, 0};
   bool kept = false;
 };
+
+std::uint32_t bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
 
 std::int64_t edge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by, std::int64_t px, std::int64_t py) {
   return (bx - ax) * (py - ay) - (by - ay) * (px - ax);  // edge a->b at p
@@ -40,9 +51,10 @@ Expected expect(const ScreenVertex* s, glm::uvec3 idx, int w, int h, bool cull) 
   Expected r;
   std::int64_t X[3] = {s[0].x, s[1].x, s[2].x}, Y[3] = {s[0].y, s[1].y, s[2].y};
   std::uint32_t v[3] = {idx.x, idx.y, idx.z};
+  float Z[3] = {s[0].z, s[1].z, s[2].z}, Q[3] = {s[0].q, s[1].q, s[2].q};
   const std::int64_t area = edge(X[1], Y[1], X[2], Y[2], X[0], Y[0]);
   if (area == 0 || (cull && area > 0)) return r;
-  if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(v[1], v[2]);
+  if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(v[1], v[2]), std::swap(Z[1], Z[2]), std::swap(Q[1], Q[2]);
   const auto lo = [](std::int64_t c) { return static_cast<int>((c + 127) >> 8); };  // first center >= c
   const auto hi = [](std::int64_t c) { return static_cast<int>((c - 128) >> 8); };  // last center <= c
   r.x0 = std::max(lo(std::min({X[0], X[1], X[2]})), 0), r.x1 = std::min(hi(std::max({X[0], X[1], X[2]})), w - 1);
@@ -74,7 +86,13 @@ Expected expect(const ScreenVertex* s, glm::uvec3 idx, int w, int h, bool cull) 
   // A larger piece is kept on its box alone (the rasterizer finds its centers).
   r.kept = true;
   for (int k = 0; k < 3; ++k) r.X[k] = static_cast<std::int32_t>(X[k]), r.Y[k] = static_cast<std::int32_t>(Y[k]), r.v[k] = v[k];
-  for (int k = 0; k < 3; ++k) r.e[k] = static_cast<std::int32_t>(e[k]);
+  for (int k = 0; k < 3; ++k) r.e[k] = static_cast<std::int32_t>(e[k]), r.q[k] = Q[k];
+  // Window depth as a plane over the edge functions: z = z0 + (E_1 dz1 + E_2 dz2),
+  // dz_k = (z_k - z0) / area, in double, rounded once to float.
+  const double abs_area = static_cast<double>(area < 0 ? -area : area);
+  r.z0 = Z[0];
+  r.dz1 = static_cast<float>((static_cast<double>(Z[1]) - Z[0]) * (1.0 / abs_area));
+  r.dz2 = static_cast<float>((static_cast<double>(Z[2]) - Z[0]) * (1.0 / abs_area));
   return r;
 }
 
@@ -84,9 +102,11 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
   const int w = 640, h = 480;
   std::mt19937 rng(20261214);
   Mesh mesh;
-  // Triangles in clip space (w = 1) around the image, sizes log-uniform from
-  // 1/16 pixel to ~400 pixels, so both the lane path (<= 117 px) and the
-  // scalar one run; some reach off screen.
+  std::vector<std::uint32_t> dropped;  // triangles with a NaN vertex or an index out of range
+  // Triangles around the image, sizes log-uniform from 1/16 pixel to ~400
+  // pixels, so both the lane path (<= 117 px) and the scalar one run; some
+  // reach off screen. Every 13th is followed by one setup must drop (a NaN
+  // vertex, or an index out of range), so such lanes share groups with live ones.
   std::uniform_real_distribution<float> pos(-1.1f, 1.1f), unit(0.0f, 1.0f);
   for (int t = 0; t < 6000; ++t) {
     const glm::vec3 c(pos(rng), pos(rng), 0.0f);
@@ -95,6 +115,16 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
     for (int k = 0; k < 3; ++k)
       mesh.positions.push_back(c + glm::vec3(size * (unit(rng) - 0.5f), size * (unit(rng) - 0.5f), 0.3f * unit(rng)));
     mesh.triangles.push_back({u, u + 1, u + 2});
+    if (t % 13 == 0) {
+      const auto n = static_cast<std::uint32_t>(mesh.positions.size());
+      if (t % 26 == 0) {
+        mesh.positions.push_back({std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f});
+        mesh.triangles.push_back({u, n, u + 2});
+      } else {
+        mesh.triangles.push_back({u, u + 1, n + 1000000});
+      }
+      dropped.push_back(static_cast<std::uint32_t>(mesh.triangles.size() - 1));
+    }
   }
   // Exactly snapped and degenerate ones: a shared vertex on a pixel center, a collinear triple.
   const auto u = static_cast<std::uint32_t>(mesh.positions.size());
@@ -106,13 +136,18 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
 
   VertexBuffers vb;
   const Viewport vp(w, h);
-  VertexStageInput vin{&mesh, glm::mat4(1.0f), glm::mat4(1.0f), vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
+  // w = 1 + z (z in [0, 0.3)): a projective matrix, so that q = 1/w and the
+  // window depth differ from vertex to vertex.
+  glm::mat4 clip(1.0f);
+  clip[2][3] = 1.0f;
+  VertexStageInput vin{&mesh, glm::mat4(1.0f), clip, vp, &shading_mode(Shading::mask), nullptr, nullptr, nullptr};
   run_vertex_stage(vin, vb);
   const KernelIsa saved = kernel_isa();
-  std::size_t checked_lanes = 0, checked_scalar = 0;
+  std::size_t checked_lanes = 0, checked_scalar = 0, q_differs = 0;
   for (bool cull : {false, true}) {
     std::vector<Expected> want(mesh.triangles.size());
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      if (std::find(dropped.begin(), dropped.end(), t) != dropped.end()) continue;  // want[t].kept is false
       const glm::uvec3 idx = mesh.triangles[t];
       const ScreenVertex s[3] = {vb.screen[idx.x], vb.screen[idx.y], vb.screen[idx.z]};
       ASSERT_EQ((vb.outcode[idx.x] | vb.outcode[idx.y] | vb.outcode[idx.z]) & (kClipBits | kInvalid), 0) << "no clipping in this test";
@@ -154,9 +189,17 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
           EXPECT_EQ(t.y1, e.y1) << ref.tri;
           EXPECT_EQ(t.top_left, e.top_left) << ref.tri;
           EXPECT_EQ(t.micro, e.micro) << ref.tri;
+          EXPECT_EQ(bits(t.z0), bits(e.z0)) << ref.tri;
+          EXPECT_EQ(bits(t.dz1), bits(e.dz1)) << ref.tri;
+          EXPECT_EQ(bits(t.dz2), bits(e.dz2)) << ref.tri;
+          for (int k = 0; k < 3; ++k) EXPECT_EQ(bits(t.q[k]), bits(e.q[k])) << ref.tri << " q" << k;
+          q_differs += t.q[1] != t.q[2] ? 1 : 0;
           EXPECT_EQ(ref.remap, kNoRemap);
           const std::int32_t ext = std::max({std::max({t.X[0], t.X[1], t.X[2]}) - std::min({t.X[0], t.X[1], t.X[2]}),
                                              std::max({t.Y[0], t.Y[1], t.Y[2]}) - std::min({t.Y[0], t.Y[1], t.Y[2]})});
+          if (ext <= 30000) {
+            EXPECT_EQ(t.wide, 0) << ref.tri << ": edge values of a small piece fit 32 bits";
+          }
           (ext <= 30000 ? checked_lanes : checked_scalar) += 1;
         }
       }
@@ -166,5 +209,7 @@ TEST(SetupLanes, EveryRecordMatchesAnIndependent64BitSetupInEveryIsa) {
   set_kernel_isa(saved);
   // Both paths were exercised.
   EXPECT_GT(checked_lanes, 1000u);
+  EXPECT_GT(q_differs, 1000u) << "the vertices' q must differ for the q checks to mean anything";
+  EXPECT_GT(dropped.size(), 400u);
   EXPECT_GT(checked_scalar, 100u);
 }

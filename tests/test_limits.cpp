@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -162,23 +163,31 @@ TEST_F(CliLimits, LimitFlagsAreParsedStrictly) {
 // image no other file is ever left (the writer fills an unnamed O_TMPFILE
 // and links it in as the target only when complete). With an older image it
 // is either the old one or the new one; replacing needs a rename from a
-// temporary name, and a kill in the microseconds between linking that name
-// and the rename leaves it beside the untouched old image, holding the
+// temporary name, and a kill after linking that name and before the rename
+// has taken effect leaves it beside the untouched old image, holding the
 // complete new one (no system call can replace a file with an unnamed one):
 // that case is accepted only in that form, and counted.
 TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
-  const std::string target = p("big.pfm"), old = p("old.keep");
+  const std::string target = p("big.pfm"), old = p("old-keep.pfm");
   const std::vector<std::string> args = {"render", "--size", "1600x1600", "--threads", "2", "-o", target};
   // How long a full run takes here (sanitizers make it much slower).
   const CliResult full = run_cli(args, 120.0);
   ASSERT_EQ(full.exit_code, 0) << full.describe();
-  const auto full_size = fs::file_size(target);
-  ASSERT_GT(full_size, 1600u * 1600u * 12u);
-  fs::rename(target, old);
-  const auto same_bytes = [](const std::string& a, const std::string& b) {
-    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(fa), {}) == std::string(std::istreambuf_iterator<char>(fb), {});
+  const auto read_bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
   };
+  const std::string new_bytes = read_bytes(target);  // every run renders the same bytes
+  ASSERT_GT(new_bytes.size(), 1600u * 1600u * 12u);
+  // The older image differs from the new one (its last sample is 0.5), so
+  // "the old one" and "the new one" can be told apart.
+  std::string old_bytes = new_bytes;
+  const float half = 0.5f;
+  std::memcpy(&old_bytes[old_bytes.size() - 4], &half, 4);  // PFM: little-endian floats (scale -1)
+  ASSERT_NE(old_bytes, new_bytes);
+  fs::remove(target);
+  { std::ofstream(old, std::ios::binary) << old_bytes; }
+  ASSERT_EQ(shadelab::read_image(old).width, 1600);
   int leftovers = 0;
   auto check = [&](double at, bool had_old) {
     SCOPED_TRACE("killed at " + std::to_string(at) + " s of " + std::to_string(full.seconds));
@@ -190,20 +199,19 @@ TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
       EXPECT_TRUE(entries.empty()) << "left behind: " << entries.front();
       return;
     }
-    EXPECT_EQ(fs::file_size(target), full_size) << "truncated image at the target path";
-    const shadelab::Image img = shadelab::read_image(target);  // throws if malformed
-    EXPECT_EQ(img.width, 1600);
+    const std::string now = read_bytes(target);
+    const bool is_new = now == new_bytes, is_old = now == old_bytes;
+    EXPECT_TRUE(is_new || (had_old && is_old)) << "the target is neither the old nor the complete new image ("
+                                               << now.size() << " bytes)";
     if (entries.empty()) return;
     // Only the window between linkat and rename, replacing an older image.
     ASSERT_TRUE(had_old) << "left behind with no older image: " << entries.front();
     ASSERT_EQ(entries.size(), 1u) << "more than one file left behind";
-    const std::string left = p(entries.front());
     EXPECT_EQ(entries.front().rfind(".big.pfm.", 0), 0u) << "unexpected file " << entries.front();
-    EXPECT_TRUE(same_bytes(target, old)) << "a temporary file beside a target that is not the old image";
-    EXPECT_EQ(fs::file_size(left), full_size) << "the temporary file left behind is truncated";
-    EXPECT_EQ(shadelab::read_image(left).width, 1600);
+    EXPECT_TRUE(is_old) << "a temporary file beside a target that was already replaced";
+    EXPECT_TRUE(read_bytes(p(entries.front())) == new_bytes) << "the temporary file left behind is not the complete new image";
     ++leftovers;
-    fs::remove(left);
+    fs::remove(p(entries.front()));
   };
   for (double f : {0.2, 0.5, 0.8, 0.9, 0.95, 0.99}) {
     const double at = f * full.seconds;
@@ -214,6 +222,10 @@ TEST_F(CliLimits, KilledRenderLeavesNoTruncatedImage) {
     run_cli(args, 120.0, at);
     check(at, true);
   }
+  // The window is a few milliseconds at the end of a run of a third of a
+  // second (about one kill in 36 lands in it here): more than two of the
+  // six replacing kills in it would mean a wider one.
+  EXPECT_LE(leftovers, 2);
   if (leftovers > 0)
     std::printf("  NOTE: %d of 6 kills of a replacing render landed between linkat and rename (complete file left)\n",
                 leftovers);

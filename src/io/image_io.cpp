@@ -556,7 +556,8 @@ void write_file_atomic(const std::string& path, const void* bytes, std::size_t s
   // SIGKILL included, leaves no file at all. A new target is that name
   // (linkat is atomic: nothing else is ever visible). An existing target
   // can only be replaced by rename, so the file is linked under a temporary
-  // name first: a SIGKILL in the microseconds between linkat and rename
+  // name first: a SIGKILL after that linkat and before the rename has taken
+  // effect (replacing a large file, the rename itself takes milliseconds)
   // leaves that temporary name, holding the complete new file, beside the
   // untouched old one; no interface closes that window (linkat cannot
   // replace). Falls back to a named temporary file where the kernel or the

@@ -722,8 +722,13 @@ TEST(ServeProcess, SigtermAndSigintStopTheServerCleanly) {
 // Two states in turn (a slider moved back and forth), so the frames come
 // from the cache, which then does not grow, and what a state allocates
 // (diffs, heatmaps, the panels' bytes, the answer) is all freed before the
-// next: 0 page faults a state measured, about 430 with glibc's defaults.
+// next (docs/serve.md, "Latency", has the counts with and without).
+// AddressSanitizer replaces malloc (its quarantine keeps freed blocks out of
+// use on purpose), so the test means nothing there.
 TEST(ServeProcess, AStateReusesTheMemoryOfTheOneBefore) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator does not reuse freed memory at once";
+#endif
   Child child({"serve", "--port", "0", "--threads", "2"});
   ASSERT_GT(child.pid, 0);
   ASSERT_GT(child.port(), 0) << child.first_line;

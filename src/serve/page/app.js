@@ -183,7 +183,12 @@ async function update() {
     // The URL and the command box follow once the request is on its way:
     // replaceState can take milliseconds, which then overlap the server's
     // work instead of delaying the request.
-    history.replaceState(null, "", "#" + encodeState(s));
+    try {
+      history.replaceState(null, "", "#" + encodeState(s));
+    } catch (e) {
+      // Browsers rate-limit replaceState (a dragged slider can exceed it):
+      // the URL catches up with the next state; the panels must not wait.
+    }
     updateCommand(s);
     const results = await pending;
     const urls = results.map((r) => URL.createObjectURL(r.blob));

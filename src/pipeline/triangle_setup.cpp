@@ -255,13 +255,6 @@ struct SetupLanes<8> {
   typedef float F __attribute__((vector_size(32)));
   typedef double D __attribute__((vector_size(64)));
 };
-template <>
-struct SetupLanes<16> {
-  typedef std::int32_t I __attribute__((vector_size(64)));
-  typedef std::uint32_t U __attribute__((vector_size(64)));
-  typedef float F __attribute__((vector_size(64)));
-  typedef double D __attribute__((vector_size(128)));
-};
 
 // What the scalar loop after the lanes does with a lane: write its record
 // from the lanes, set it up in Emitter::emit (too big for 32-bit lanes), or
@@ -587,8 +580,13 @@ void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, Setu
 [[SHADELAB_TARGET_AVX2]] void setup_avx2(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
   setup_chunk_body<8>(in, b, e, out);
 }
+// Eight lanes under AVX-512 as under AVX2: sixteen made setup about twice
+// as slow on the machine this was measured on, cause unknown
+// (docs/performance.md, "Setup's gather without the store-forwarding round
+// trip"). The code is generic in L (a multiple of 4 with a SetupLanes<L>);
+// the records' bits do not depend on L.
 [[SHADELAB_TARGET_AVX512]] void setup_avx512(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
-  setup_chunk_body<16>(in, b, e, out);
+  setup_chunk_body<8>(in, b, e, out);
 }
 #endif
 

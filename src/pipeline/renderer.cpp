@@ -14,6 +14,7 @@
 
 #include "illumination/lights.h"
 #include "pipeline/binner.h"
+#include "pipeline/owned_ranges.h"
 #include "pipeline/rasterizer.h"
 #include "pipeline/resolve.h"
 #include "pipeline/shading_mode.h"
@@ -152,11 +153,14 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials,
                  model->shade, tri_count <= kStreamRecordsMaxTriangles, settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f, flat_specular.data(),
                  maps.data(), model->shade_split};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chunk_count); ++c) {
-    const std::uint32_t begin = static_cast<std::uint32_t>(c) * kChunkTriangles;
-    setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[static_cast<std::size_t>(c)]);
-    bin_chunk(chunks[static_cast<std::size_t>(c)], grid, bins[static_cast<std::size_t>(c)]);
+  // Chunks shared as the vertex stage shares its blocks (owned_ranges.h):
+  // a thread sets up the triangles whose vertices it transformed.
+  OwnedRanges owned(chunk_count, threads);
+#pragma omp parallel num_threads(threads)
+  for (std::uint32_t c; owned.next(omp_get_thread_num(), c);) {
+    const std::uint32_t begin = c * kChunkTriangles;
+    setup_chunk(sin, begin, std::min(tri_count, begin + kChunkTriangles), chunks[c]);
+    bin_chunk(chunks[c], grid, bins[c]);
   }
   stats.ms_setup = ms_since(t0);
 

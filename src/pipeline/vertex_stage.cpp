@@ -1,11 +1,15 @@
 #include "pipeline/vertex_stage.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
+
+#include "pipeline/owned_ranges.h"
 
 namespace shadelab {
 
@@ -238,12 +242,13 @@ void run_vertex_stage(const VertexStageInput& in, VertexBuffers& out) {
   constexpr std::int64_t kBlock = 4096;
   const TransformFn transform = pick_transform();
 
-  // Dynamic: on a shared machine a thread that is not running does not hold
-  // back half of the blocks (every vertex is independent, so the result is
-  // the same for any schedule).
-#pragma omp parallel for schedule(dynamic, 1) num_threads(in.threads)
-  for (std::int64_t block = 0; block < (count + kBlock - 1) / kBlock; ++block) {
-    const std::size_t begin = static_cast<std::size_t>(block * kBlock);
+  // Blocks shared as setup shares its chunks (owned_ranges.h): each thread
+  // transforms the vertices its chunks will read. Every vertex is
+  // independent, so the result is the same for any split.
+  OwnedRanges blocks(static_cast<std::uint32_t>((count + kBlock - 1) / kBlock), in.threads);
+#pragma omp parallel num_threads(in.threads)
+  for (std::uint32_t block; blocks.next(omp_get_thread_num(), block);) {
+    const std::size_t begin = static_cast<std::size_t>(block) * static_cast<std::size_t>(kBlock);
     const std::size_t end = std::min(n, begin + static_cast<std::size_t>(kBlock));
     transform(in, out, begin, end, mvp, normal_matrix);
   }

@@ -26,8 +26,7 @@ std::vector<int> run(std::uint32_t n, int threads, int active, std::vector<std::
   for (int t = 0; t < active; ++t)
     pool.emplace_back([&, t] {
       ready.fetch_add(1);
-      while (ready.load() < active) {
-      }  // start together, so that parts are contended
+      while (ready.load() < active) std::this_thread::yield();  // start together, so that parts are contended
       for (std::uint32_t item; ranges.next(t, item);) {
         EXPECT_LT(item, n);
         if (item < n) count[item].fetch_add(1);

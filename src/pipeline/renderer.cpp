@@ -151,7 +151,7 @@ const Frame& Renderer::Impl::render(const Scene& scene) {
   if (mode.face) flat_colors.resize(tri_count);
   if (mode.face && mode.textured) flat_specular.resize(tri_count);
   SetupInput sin{&mesh, &vertices, vp, settings.cull_back_faces, &mode, flat_colors.data(), &env, &materials,
-                 model->shade, tri_count <= kStreamRecordsMaxTriangles, settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f, flat_specular.data(),
+                 model->shade, threads > 1, settings.two_sided, glm::determinant(glm::mat3(scene.model)) < 0.0f, flat_specular.data(),
                  maps.data(), model->shade_split};
   // Chunks shared as the vertex stage shares its blocks (owned_ranges.h):
   // a thread sets up the triangles whose vertices it transformed.

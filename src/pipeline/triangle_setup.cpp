@@ -37,28 +37,43 @@ bool is_top_left(std::int32_t dx, std::int32_t dy) { return dy < 0 || (dy == 0 &
 int pixel_lo(std::int32_t v) { return (v - kHalfPixel + kSubpixel - 1) >> kSubpixelBits; }  // first center >= v
 int pixel_hi(std::int32_t v) { return (v - kHalfPixel) >> kSubpixelBits; }                  // last center <= v
 
-// Appends a piece record. Plain stores: push_back. Streaming stores: out.tris
-// is a buffer whose first `used` records are this chunk's (it grows without a
-// zero-fill, see TriSetup's constructor, and gets its final size at the end).
+// Appends a piece: its record and its reference, at the same index. Plain
+// stores: push_back. Streaming stores: out.tris and out.refs are buffers
+// whose first `used` entries are this chunk's (they grow without a
+// zero-fill, see the types' constructors, and get their final size at the
+// end of the chunk).
 #if defined(__SSE2__)
 inline constexpr bool kCanStream = true;
 #else
 inline constexpr bool kCanStream = false;  // no streaming stores: stream is always false
 #endif
-[[gnu::always_inline]] inline void append_record(SetupChunk& out, std::size_t& used, const TriSetup& t, bool stream) {
+[[gnu::always_inline]] inline void append_piece(SetupChunk& out, std::size_t& used, const TriSetup& t, const PieceRef& r,
+                                                bool stream) {
 #if defined(__SSE2__)
   if (stream) {
-    if (used == out.tris.size()) out.tris.resize(std::max<std::size_t>(kChunkTriangles, 2 * out.tris.size()));
+    if (used == out.tris.size()) {
+      const std::size_t n = std::max<std::size_t>(kChunkTriangles, 2 * out.tris.size());
+      out.tris.resize(n);
+      out.refs.resize(n);
+    }
     const __m128i* src = reinterpret_cast<const __m128i*>(&t);
-    __m128i* d = reinterpret_cast<__m128i*>(out.tris.data() + used++);
+    __m128i* d = reinterpret_cast<__m128i*>(out.tris.data() + used);
     _mm_stream_si128(d, _mm_load_si128(src));
     _mm_stream_si128(d + 1, _mm_load_si128(src + 1));
     _mm_stream_si128(d + 2, _mm_load_si128(src + 2));
     _mm_stream_si128(d + 3, _mm_load_si128(src + 3));
+    int* dr = reinterpret_cast<int*>(out.refs.data() + used);
+    _mm_stream_si32(dr, static_cast<int>(r.v[0]));
+    _mm_stream_si32(dr + 1, static_cast<int>(r.v[1]));
+    _mm_stream_si32(dr + 2, static_cast<int>(r.v[2]));
+    _mm_stream_si32(dr + 3, static_cast<int>(r.tri));
+    _mm_stream_si32(dr + 4, static_cast<int>(r.remap));
+    ++used;
     return;
   }
 #endif
   out.tris.push_back(t);
+  out.refs.push_back(r);
 }
 
 // Two-sided lighting, automatic: do the triangle's vertex normals point
@@ -76,8 +91,8 @@ bool normals_oppose_winding(const SetupInput& in, const glm::uvec3& v) {
 struct Emitter {
   const SetupInput& in;
   SetupChunk& out;
-  std::size_t& used;  // streaming: records in out.tris
-  bool stream;        // see append_record
+  std::size_t& used;  // streaming: pieces in out.tris and out.refs
+  bool stream;        // see append_piece
   bool flip = false;  // two-sided, automatic: the current triangle's normals oppose its winding
 
   // Sets up one triangle (or clipped piece); returns false if it covers no
@@ -191,9 +206,8 @@ struct Emitter {
     } else {
       r.remap = kNoRemap;
     }
-    out.refs.push_back(r);
     if (in.two_sided != TwoSided::off) out.back.push_back(static_cast<std::uint8_t>(back_facing != flip));
-    append_record(out, used, t, stream);
+    append_piece(out, used, t, r, stream);
     return true;
   }
 };
@@ -474,12 +488,14 @@ template <int L>
 [[gnu::always_inline]] inline void setup_chunk_body(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end,
                                                     SetupChunk& out) {
   const bool stream = kCanStream && in.stream_records;
-  std::size_t used = 0;  // streaming: records written to out.tris (see append_record)
-  if (stream)
+  std::size_t used = 0;  // streaming: pieces written to out.tris and out.refs (see append_piece)
+  if (stream) {
     out.tris.resize(out.tris.capacity());
-  else
+    out.refs.resize(out.tris.size());
+  } else {
     out.tris.clear();
-  out.refs.clear();
+    out.refs.clear();
+  }
   out.remaps.clear();
   out.back.clear();
   out.clipped = 0;
@@ -524,8 +540,7 @@ template <int L>
       emitter.flip = auto_sided && normals_oppose_winding(in, v);  // false unless two-sided automatic
       if (fe.action[j] == kActionFast) {
         const bool swapped = fe.swap[j] != 0;
-        append_record(out, used, fe.rec[j], stream);
-        out.refs.push_back({{v.x, swapped ? v.z : v.y, swapped ? v.y : v.z}, t, kNoRemap});
+        append_piece(out, used, fe.rec[j], PieceRef(v.x, swapped ? v.z : v.y, swapped ? v.y : v.z, t, kNoRemap), stream);
         // A piece is back-facing when its vertices did not need swapping.
         if (two_sided) out.back.push_back(static_cast<std::uint8_t>(!swapped != emitter.flip));
       } else if (fe.action[j] == kActionScalar) {
@@ -566,6 +581,7 @@ template <int L>
   faces.flush();
   if (stream) {
     out.tris.resize(used);
+    out.refs.resize(used);
 #if defined(__SSE2__)
     _mm_sfence();  // streaming stores are weakly ordered: complete them before other threads read the records
 #endif

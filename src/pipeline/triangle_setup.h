@@ -39,6 +39,9 @@ static_assert(sizeof(TriSetup) == 64);
 // What the resolve stage reads of a piece (same index as its TriSetup): the
 // mesh vertices whose varyings are interpolated, in the piece's order.
 struct PieceRef {
+  PieceRef() {}  // no zero-fill, as TriSetup
+  PieceRef(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t t, std::uint32_t r)
+      : v{a, b, c}, tri(t), remap(r) {}
   std::uint32_t v[3];
   std::uint32_t tri;    // the input triangle it came from
   std::uint32_t remap;  // kNoRemap, or index of this piece's ClipRemap in its chunk
@@ -89,7 +92,14 @@ struct SetupInput {
   const ShadeEnv* env;
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
-  // Write the piece records with streaming stores (see kStreamRecordsMaxTriangles).
+  // Write the pieces (records and refs) with streaming stores. The renderer
+  // sets it whenever more than one thread draws: the previous frame's tile
+  // stage read these lines on whichever thread drew each tile, so they sit
+  // in both cores' caches, and a plain store must first take each line away
+  // from the other core; a streaming store fetches nothing. On one thread
+  // the lines are its own, and plain stores, which keep them in cache for
+  // the binner and the rasterizer, are faster (docs/performance.md,
+  // "Streaming the pieces on two threads").
   bool stream_records = false;
   TwoSided two_sided = TwoSided::off;
   bool mirrored = false;  // the model matrix flips handedness (negative determinant)
@@ -100,16 +110,6 @@ struct SetupInput {
   ShadeSplitFn shade_split = nullptr;
 };
 
-// Meshes up to this many triangles get their piece records written with
-// streaming stores. Their records (64 bytes each, <= 16 MB a frame) are still
-// in both cores' caches from the previous frame's rasterization, and plain
-// stores must first take every line away from the other core; streaming
-// stores do not fetch the line. Measured with 2 threads, alternating turns
-// of frames in one process: 31.5k triangles -3 % frame time, 100k -4 to
-// -7 % (setup -18 to -21 %), 179k -1.4 %; at 316k (+1 %) and 1M (+2 %) the records have
-// left the caches by then and plain stores, which keep them in L3 for the
-// rasterizer, are better.
-inline constexpr std::uint32_t kStreamRecordsMaxTriangles = 262144;
 
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out);
 

@@ -672,7 +672,7 @@ template <int L, bool Persp, bool Wide>
   return s.px0 <= s.px1 && s.py0 <= s.py1;
 }
 
-inline constexpr std::uint32_t kPrefetchAhead = 8;
+inline constexpr std::uint32_t kPrefetchAhead = 16;
 
 template <int L, bool Persp>
 [[gnu::always_inline]] inline void raster_tile_body(const std::vector<SetupChunk>& chunks, const std::vector<TileBins>& bins,
@@ -692,6 +692,15 @@ template <int L, bool Persp>
     const std::uint32_t begin = bin.offsets[ti], end = bin.offsets[ti + 1];
     const TriSetup* tris = ch.tris.data();
     const std::uint32_t* items = bin.items.data();
+    if (c + 1 < chunk_count) {
+      // A tile's share of a chunk is short (~20 pieces at 1M triangles):
+      // start on the next chunk's first records now, or they would all
+      // be waited for.
+      const TileBins& nb = bins[c + 1];
+      const std::uint32_t nbeg = nb.offsets[ti], nend = std::min(nb.offsets[ti + 1], nbeg + kPrefetchAhead);
+      const TriSetup* ntris = chunks[c + 1].tris.data();
+      for (std::uint32_t k = nbeg; k < nend; ++k) __builtin_prefetch(&ntris[nb.items[k]]);
+    }
     for (std::uint32_t k = begin; k < end; ++k) {
       // The records of one tile are scattered through the chunk's array:
       // ask for one a few pieces ahead (its first touch was the hottest

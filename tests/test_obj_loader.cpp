@@ -194,6 +194,50 @@ TEST_F(ObjLoader, ZeroIndexIsAnErrorWithItsLine) {
   expect_input_error(dir.write("junk.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"), 4, "zero or malformed index");
 }
 
+// Face lines at the edges of the pre-scan's one-pass check of plain indices
+// (and of what it hands to the slower checks that word the errors): each is
+// either loaded, with its triangle count, or refused on its line.
+TEST_F(ObjLoader, FaceIndexSyntaxAcceptedOrRefusedOnItsLine) {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvn 0 0 1\n";
+  struct Case {
+    const char* face;
+    std::size_t triangles;  // 0: refused
+    const char* error;
+  };
+  const Case cases[] = {
+      {"f 1 2 3", 1, ""},
+      {"f\t1  2\t \t3\t", 1, ""},
+      {"f 1/1 2/1 3/1 4/1", 2, ""},
+      {"f 1//1 2//1 3//1", 1, ""},
+      {"f 1/1/1 2/1/1 3/1/1", 1, ""},
+      {"f 1/ 2/ 3/", 0, "zero or malformed index"},  // tinyobj reads the empty vt as a 0
+      {"f 1/1/ 2/1/ 3/1/", 0, "zero or malformed index"},
+      {"f -4 -3 -2", 1, ""},
+      {"f +1 +2 +3", 1, ""},
+      {"f 0000000001 2 3", 1, ""},   // ten digits
+      {"f 00000000001 2 3", 1, ""},  // eleven: past the one-pass check, still a valid index
+      {"f 1/1/1/ 2 3", 0, "has more than 3 indices"},
+      {"f 1/1/1/1 2 3", 0, "has more than 3 indices"},
+      {"f /1 2 3", 0, "has no position index"},
+      {"f 1 - 3", 0, "is not a number"},
+      {"f 1 2/+ 3", 0, "is not a number"},
+      {"f 1 2 3x", 0, "is not a number"},
+      {"f 1 2 3/x", 0, "is not a number"},
+      {"f 1 2 2147483648", 0, "is out of range (indices are at most 2,147,483,647)"},
+      {"f 1 2 99999999999", 0, "is out of range"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.face);
+    const std::string path = dir.write("face" + std::to_string(k++) + ".obj", head + c.face + "\n");
+    if (c.triangles > 0) {
+      EXPECT_EQ(load_obj(path).mesh.triangles.size(), c.triangles);
+    } else {
+      expect_input_error(path, 7, c.error);
+    }
+  }
+}
+
 TEST_F(ObjLoader, OutOfRangeIndexNamesPathAndLine) {
   // The bad face is the 3rd face line, after a comment, a blank line and a
   // 2-corner face (which tinyobj drops, so counting must skip it too).

@@ -326,6 +326,39 @@ std::string check_face_indices(const char* p, const char* e) {
   }
 }
 
+// The common case of count_corners and check_face_indices in one pass:
+// corners of plain decimal indices (v, v/vt, v//vn, v/vt/vn, optionally
+// signed, each fitting in an int). Returns false for anything else, which
+// the two functions above then describe.
+bool scan_plain_face(const char* p, const char* e, std::uint64_t& corners) {
+  std::uint64_t n = 0;
+  for (;;) {
+    while (p < e && is_blank(*p)) ++p;
+    if (p == e) {
+      corners = n;
+      return true;
+    }
+    ++n;
+    for (int part = 0;; ++part) {  // one index per part, parts separated by '/'
+      if (part >= 3) return false;
+      const bool sign = p < e && (*p == '-' || *p == '+');
+      p += sign ? 1 : 0;
+      const char* digits = p;
+      std::uint64_t value = 0;
+      while (p < e && static_cast<unsigned char>(*p - '0') <= 9) {
+        value = value * 10 + static_cast<std::uint64_t>(*p - '0');
+        if (++p - digits > 10) return false;
+      }
+      // No digits: fine only for an empty vt or vn part (v//vn, a trailing '/').
+      if (p == digits && (part == 0 || sign)) return false;
+      if (value > 0x7fffffffu) return false;
+      if (p == e || is_blank(*p)) break;
+      if (*p != '/') return false;
+      ++p;
+    }
+  }
+}
+
 // The files of one `mtllib` line.
 struct MtllibLine {
   long line = 0;
@@ -398,14 +431,17 @@ ObjScan prescan_obj(const std::string& path, const Buffer& b, const Limits& limi
     }
     s = skip_blanks(s, e);
     if (is_face_line(s, e)) {
-      const std::uint64_t n = count_corners(s + 2, e);
+      std::uint64_t n = 0;
+      const bool plain = scan_plain_face(s + 2, e, n);
+      if (!plain) n = count_corners(s + 2, e);
       if (n > limits.max_polygon_corners) {
         throw InputError(path, l,
                          "face has " + with_commas(n) + " corners, over the limit of " +
                              with_commas(limits.max_polygon_corners) + " (raise it with --max-corners)");
       }
-      if (const std::string problem = check_face_indices(s + 2, e); !problem.empty())
-        throw InputError(path, l, problem);
+      if (!plain)
+        if (const std::string problem = check_face_indices(s + 2, e); !problem.empty())
+          throw InputError(path, l, problem);
       if (n < 3) {
         ++scan.short_faces;
       } else {

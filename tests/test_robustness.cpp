@@ -132,6 +132,27 @@ TEST(Robustness, ZeroAreaAndCollinearTrianglesDrawNothing) {
   expect_same_frames(render_checked(with), render_checked(without));
 }
 
+// Uncovered pixels next to covered ones in the same tile get the
+// background, never a color left in the tile's buffers by an earlier tile or
+// frame: one Renderer draws a sphere, then a small triangle elsewhere, at
+// tile sizes that put both inside and across tiles, in every mode.
+TEST(Robustness, UncoveredPixelsBesideCoveredOnesAreBackground) {
+  Scene sphere = scene_of(make_uv_sphere(vec3(0), 1.0f, 24, 24));
+  Scene small = scene_of(soup({{vec3(-0.9f, 0.5f, 0), vec3(-0.6f, 0.55f, 0), vec3(-0.7f, 0.8f, 0)}}));
+  for (Scene* s : {&sphere, &small}) s->background = vec3(0.25f, 0.5f, 0.75f);
+  for (int tile : {4, 13, 16, 64})
+    for (Shading mode : kAllModes) {
+      RenderSettings rs;
+      rs.width = kW, rs.height = kH, rs.shading = mode, rs.threads = 2, rs.tile_size = tile;
+      Renderer r(rs);
+      for (const Scene* s : {&sphere, &small, &sphere}) {
+        const Frame& f = r.render(*s);
+        EXPECT_TRUE(sane(f, *s)) << shading_name(mode) << ", tile " << tile;
+        EXPECT_GT(covered(f), 0u);
+      }
+    }
+}
+
 TEST(Robustness, SubPixelAndLongThinTrianglesStayFinite) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-1.2f, 1.2f), angle(0, 6.2831853f);

@@ -528,7 +528,9 @@ namespace {
 //
 // Pixels [0, n) of the frame row starting at frame index f0: depth from
 // `tdep` (clamped at 0; 1 where null), coverage from `vis` (0 where null),
-// colors from `tcol` (the background where null).
+// colors from `tcol` where `vis` is non-zero and the background elsewhere
+// (tcol holds nothing at the pixels no piece covers; both null: the
+// background everywhere).
 void write_row(Frame& frame, std::size_t f0, std::size_t n, const float* __restrict tdep,
                const std::uint32_t* __restrict vis, const glm::vec3* __restrict tcol, const float bg[3]) {
   float* __restrict dep = frame.depth.data() + f0;
@@ -539,7 +541,7 @@ void write_row(Frame& frame, std::size_t f0, std::size_t n, const float* __restr
   // 0 near a vertex at the near plane (-6e-8 seen): keep [0, 1].
   const auto pixel = [&](std::size_t i) {
     dep[i] = tdep ? std::max(tdep[i], 0.0f) : 1.0f;
-    if (src)
+    if (src && vis[i] != 0)
       col[3 * i] = src[3 * i], col[3 * i + 1] = src[3 * i + 1], col[3 * i + 2] = src[3 * i + 2];
     else
       col[3 * i] = bg[0], col[3 * i + 1] = bg[1], col[3 * i + 2] = bg[2];
@@ -555,9 +557,22 @@ void write_row(Frame& frame, std::size_t f0, std::size_t n, const float* __restr
                  c2 = _mm_setr_ps(bg[2], bg[0], bg[1], bg[2]);
     for (; i + 4 <= n; i += 4) {  // four pixels: 16 bytes of depth, 48 of color
       _mm_stream_ps(dep + i, tdep ? _mm_max_ps(_mm_loadu_ps(tdep + i), zero) : one);
-      _mm_stream_ps(col + 3 * i, src ? _mm_loadu_ps(src + 3 * i) : c0);
-      _mm_stream_ps(col + 3 * i + 4, src ? _mm_loadu_ps(src + 3 * i + 4) : c1);
-      _mm_stream_ps(col + 3 * i + 8, src ? _mm_loadu_ps(src + 3 * i + 8) : c2);
+      if (src) {
+        // The four pixels' "covered" masks, spread over their colors' lanes
+        // (r g b of pixel 0, then 1, ...): background where not covered.
+        const __m128 m = _mm_castsi128_ps(
+            _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vis + i)), _mm_setzero_si128()));
+        const __m128 m0 = _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 0, 0)), m1 = _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 2, 1, 1)),
+                     m2 = _mm_shuffle_ps(m, m, _MM_SHUFFLE(3, 3, 3, 2));
+        const auto pick = [](__m128 empty, __m128 a, __m128 b) { return _mm_or_ps(_mm_andnot_ps(empty, a), _mm_and_ps(empty, b)); };
+        _mm_stream_ps(col + 3 * i, pick(m0, _mm_loadu_ps(src + 3 * i), c0));
+        _mm_stream_ps(col + 3 * i + 4, pick(m1, _mm_loadu_ps(src + 3 * i + 4), c1));
+        _mm_stream_ps(col + 3 * i + 8, pick(m2, _mm_loadu_ps(src + 3 * i + 8), c2));
+      } else {
+        _mm_stream_ps(col + 3 * i, c0);
+        _mm_stream_ps(col + 3 * i + 4, c1);
+        _mm_stream_ps(col + 3 * i + 8, c2);
+      }
     }
   }
 #endif
@@ -607,7 +622,7 @@ void resolve_empty_tile(const ResolveInput& in, int x0, int y0, int w, int h, Fr
 }
 
 std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& frame, ResolveScratch& scratch) {
-  // Pass 1: the background into the tile's colors; list the visible pixels.
+  // Pass 1: list the visible pixels (the others get the background in pass 3).
   const std::size_t n = static_cast<std::size_t>(tile.w) * static_cast<std::size_t>(tile.h);
   if (scratch.tile_index.size() < n) {
     scratch.tile_index.resize(n);
@@ -623,14 +638,8 @@ std::uint64_t resolve_tile(const ResolveInput& in, TileBuffers& tile, Frame& fra
   for (int ty = 0; ty < tile.h; ++ty) {
     const std::size_t row = static_cast<std::size_t>(ty) * w;
     const std::uint32_t* __restrict vis = tile.vis.data() + row;
-    float* __restrict col = &tcol[row].x;
     std::uint32_t any = 0;
-    for (std::size_t tx = 0; tx < w; ++tx) {
-      any |= vis[tx];
-      col[3 * tx] = bg[0];
-      col[3 * tx + 1] = bg[1];
-      col[3 * tx + 2] = bg[2];
-    }
+    for (std::size_t tx = 0; tx < w; ++tx) any |= vis[tx];
     if (any == 0) continue;
     for (std::size_t tx = 0; tx < w; ++tx) {  // branch-free compaction
       tidx[count] = static_cast<std::uint32_t>(row + tx);

@@ -110,7 +110,6 @@ struct SetupInput {
   ShadeSplitFn shade_split = nullptr;
 };
 
-
 void setup_chunk(const SetupInput& in, std::uint32_t tri_begin, std::uint32_t tri_end, SetupChunk& out);
 
 // The face hook of flat mode (see shading_mode.h): the model once per

@@ -185,6 +185,55 @@ TEST(Reference, ImageIsIdenticalForAnyThreadCountAndTileSize) {
   }
 }
 
+// With more than one thread setup writes its pieces with streaming stores
+// into buffers that grow without a zero-fill; with one, plain stores. The
+// two must give the same frame wherever pieces are more than a chunk's
+// input triangles (every triangle crossing the near plane becomes two
+// pieces), are clipped (their references carry remaps), are lit two-sided
+// (the per-piece back-face flags), and when the per-pixel outputs are on.
+TEST(Reference, StreamedAndPlainPiecesGiveTheSameFrame) {
+  Scene s;
+  // 6,000 long triangles, each from behind the eye to the far floor, in
+  // rows of alternating winding; their normals point up, so half of them
+  // oppose their winding (two-sided automatic turns those).
+  for (int i = 0; i < 6000; ++i) {
+    const float x = -3.0f + 6.0f * static_cast<float>(i % 100) / 100.0f, y = -1.0f - 0.02f * static_cast<float>(i / 100);
+    const auto b = static_cast<unsigned>(s.mesh.positions.size());
+    s.mesh.positions.push_back(vec3(x, y, 1.0f));
+    s.mesh.positions.push_back(vec3(x - 0.3f, y, -8.0f));
+    s.mesh.positions.push_back(vec3(x + 0.3f, y, -8.0f));
+    for (int k = 0; k < 3; ++k) s.mesh.normals.push_back(vec3(0, 1, 0));
+    s.mesh.triangles.push_back((i / 100) % 2 ? glm::uvec3(b, b + 2, b + 1) : glm::uvec3(b, b + 1, b + 2));
+  }
+  Material m;
+  m.ka = vec3(0.1f), m.kd = vec3(0.7f, 0.5f, 0.3f), m.ks = vec3(0.5f), m.shininess = 20;
+  s.mesh.materials = {m};
+  s.camera.eye = vec3(0), s.camera.target = vec3(0, -0.3f, -1), s.camera.near = 0.1f, s.camera.far = 50;
+  s.lights = {PointLight{vec3(0, 2, -2), vec3(1), vec3(1, 0, 0)}, DirectionalLight{vec3(0.3f, 1, 0.2f), vec3(0.3f)}};
+  for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    RenderSettings rs;
+    rs.width = 160, rs.height = 120, rs.shading = mode, rs.two_sided = TwoSided::automatic;
+    rs.outputs.primitive = rs.outputs.normal = true;
+    rs.threads = 1;
+    Renderer plain(rs);
+    const Frame ref = plain.render(s);
+    EXPECT_EQ(plain.stats().triangles_clipped, 6000u);
+    EXPECT_GT(plain.stats().triangles_setup, 2u * 4096u) << plain.stats().triangles_setup;  // the first chunk's pieces outgrow its first buffer
+    for (int threads : {2, 3}) {
+      rs.threads = threads;
+      Renderer streamed(rs);
+      for (int frame = 0; frame < 2; ++frame) {  // the second frame reuses the grown buffers
+        const Frame& f = streamed.render(s);
+        ASSERT_EQ(f.color, ref.color) << shading_name(mode) << " threads " << threads << " frame " << frame;
+        ASSERT_EQ(f.depth, ref.depth);
+        ASSERT_EQ(f.coverage, ref.coverage);
+        ASSERT_EQ(f.primitive, ref.primitive);
+        ASSERT_EQ(f.normal, ref.normal);
+      }
+    }
+  }
+}
+
 TEST(Reference, NearPlaneClippingKeepsTheVisiblePart) {
   // A large floor quad that passes under and behind the eye: it crosses the
   // near plane, so it must be clipped (not dropped) and cover the lower half.

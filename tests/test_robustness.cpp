@@ -135,7 +135,8 @@ TEST(Robustness, ZeroAreaAndCollinearTrianglesDrawNothing) {
 // Uncovered pixels next to covered ones in the same tile get the
 // background, never a color left in the tile's buffers by an earlier tile or
 // frame: one Renderer draws a sphere, then a small triangle elsewhere, at
-// tile sizes that put both inside and across tiles, in every mode.
+// tile sizes that put both inside and across tiles, in the four untextured
+// modes (the background select does not depend on the mode).
 TEST(Robustness, UncoveredPixelsBesideCoveredOnesAreBackground) {
   Scene sphere = scene_of(make_uv_sphere(vec3(0), 1.0f, 24, 24));
   Scene small = scene_of(soup({{vec3(-0.9f, 0.5f, 0), vec3(-0.6f, 0.55f, 0), vec3(-0.7f, 0.8f, 0)}}));

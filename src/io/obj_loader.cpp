@@ -328,8 +328,9 @@ std::string check_face_indices(const char* p, const char* e) {
 
 // The common case of count_corners and check_face_indices in one pass:
 // corners of plain decimal indices (v, v/vt, v//vn, v/vt/vn, optionally
-// signed, each fitting in an int). Returns false for anything else, which
-// the two functions above then describe.
+// signed, each fitting in an int, at most 10 digits). Returns false for
+// anything else, including valid indices written with more digits (leading
+// zeros); the two functions above then decide and describe.
 bool scan_plain_face(const char* p, const char* e, std::uint64_t& corners) {
   std::uint64_t n = 0;
   for (;;) {

@@ -3,6 +3,7 @@
 #include <glm/common.hpp>
 
 #include <algorithm>
+#include <cassert>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -529,13 +530,14 @@ namespace {
 // Pixels [0, n) of the frame row starting at frame index f0: depth from
 // `tdep` (clamped at 0; 1 where null), coverage from `vis` (0 where null),
 // colors from `tcol` where `vis` is non-zero and the background elsewhere
-// (tcol holds nothing at the pixels no piece covers; both null: the
-// background everywhere).
+// (tcol holds stale values at the pixels no piece covers; `vis` must be
+// given with `tcol`; both null: the background everywhere).
 void write_row(Frame& frame, std::size_t f0, std::size_t n, const float* __restrict tdep,
                const std::uint32_t* __restrict vis, const glm::vec3* __restrict tcol, const float bg[3]) {
   float* __restrict dep = frame.depth.data() + f0;
   std::uint8_t* __restrict cov = frame.coverage.data() + f0;
   float* __restrict col = &frame.color[f0].x;  // glm::vec3 is three packed floats
+  assert(!tcol || vis);
   const float* src = tcol ? &tcol[0].x : nullptr;
   // Depth passes only below the cleared 1; the plane can round a hair below
   // 0 near a vertex at the near plane (-6e-8 seen): keep [0, 1].

@@ -7,13 +7,14 @@
 //   gouraud the interpolated vertex colors
 //   phong   the illumination model on the interpolated, renormalized normal
 //
-// Three passes per tile: (1) the background into a tile color buffer, the
-// list of visible pixels and, for rows with any, the barycentric weights
+// Three passes per tile: (1) the list of visible pixels and, for rows with
+// any, the barycentric weights
 // (whole rows in lanes, in place of the rasterizer's numerators); (2) only
 // the visible pixels: gouraud pixel by pixel (one vector per color), phong
 // in batches of kShadeBatch (interpolation and normalization in lanes, then
 // the illumination model), into the tile buffer; (3) depth, coverage and
-// colors to the frame, row by row, with streaming stores. Per-pixel outputs,
+// colors to the frame, row by row, with streaming stores (the background
+// where no piece is visible). Per-pixel outputs,
 // when asked for, have passes of their own: the normal after (2), the
 // primitive in (3); the color passes are the same code either way.
 #pragma once

@@ -93,13 +93,13 @@ struct SetupInput {
   const std::vector<ShadeMaterial>* materials;
   ShadeFn shade;
   // Write the pieces (records and refs) with streaming stores. The renderer
-  // sets it whenever more than one thread draws: the previous frame's tile
-  // stage read these lines on whichever thread drew each tile, so they sit
-  // in both cores' caches, and a plain store must first take each line away
-  // from the other core; a streaming store fetches nothing. On one thread
-  // the lines are its own, and plain stores, which keep them in cache for
-  // the binner and the rasterizer, are faster (docs/performance.md,
-  // "Streaming the pieces on two threads").
+  // sets it whenever it asks for more than one thread: measured faster at
+  // every mesh size with two threads and slower with one (docs/performance.md,
+  // "Streaming the pieces on two threads"). The likely reason: a plain store
+  // first reads the line it overwrites, often from the other core, which
+  // drew the tiles that read it last frame; a streaming store reads nothing.
+  // On one thread plain stores keep the pieces in its cache for the binner,
+  // which reads them right after, and that wins.
   bool stream_records = false;
   TwoSided two_sided = TwoSided::off;
   bool mirrored = false;  // the model matrix flips handedness (negative determinant)

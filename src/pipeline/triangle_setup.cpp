@@ -598,8 +598,9 @@ void setup_baseline(const SetupInput& in, std::uint32_t b, std::uint32_t e, Setu
 }
 // Eight lanes under AVX-512 as under AVX2: sixteen made setup about twice
 // as slow on the machine this was measured on, cause unknown
-// (docs/performance.md, "Setup's gather without the store-forwarding round
-// trip"). The code is generic in L (a multiple of 4 with a SetupLanes<L>);
+// (docs/performance.md, "Setup's front end in lanes (seventh session)"; the
+// 16-lane raster showed the same, "Streaming the pieces on two threads").
+// The code is generic in L (a multiple of 4 with a SetupLanes<L>);
 // the records' bits do not depend on L.
 [[SHADELAB_TARGET_AVX512]] void setup_avx512(const SetupInput& in, std::uint32_t b, std::uint32_t e, SetupChunk& out) {
   setup_chunk_body<8>(in, b, e, out);
